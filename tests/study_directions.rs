@@ -4,11 +4,18 @@
 //! wheelsets and bogie of the trailing bogie far below those of the leading one on an even
 //! track; Sperling rough > even. Also: the analytical checks pass, the report round-trips
 //! through JSON, `assemble` is pure, progress and cancel work.
+//!
+//! And the study three ways: the paper's-model value of a row is the peak of a direct run of
+//! the preset over the same window; the steps from the paper's model to the full model
+//! multiply to the whole change and each path is a ratio of the named cases' values; the
+//! agreement counts count what their line says.
 #![cfg(not(target_arch = "wasm32"))]
 
+use railvib::params::Params;
+use railvib::report::RunReport;
 use railvib::study::{
-    assemble, case_params, render, run_case, run_study, run_study_parallel, StudyCase, StudyError,
-    StudyOptions, StudyReport,
+    assemble, case_params, render, report_options, run_case, run_study, run_study_parallel,
+    StudyCase, StudyError, StudyModel, StudyOptions, StudyReport, StudyTrack,
 };
 use std::sync::OnceLock;
 
@@ -227,4 +234,206 @@ fn cases_use_the_defaults_and_cancel_stops() {
         run_study(&bad, &mut |_| true),
         Err(StudyError::Invalid(_))
     ));
+}
+
+fn item(id: &str) -> &'static railvib::study::StudyItem {
+    report()
+        .items
+        .iter()
+        .find(|i| i.id == id)
+        .unwrap_or_else(|| panic!("no item {id}"))
+}
+
+/// The peak of `channel` in a run of preset `name` made here, outside the study, with the
+/// study's duration, reported over the study's window (the same report options).
+fn direct_peak(name: &str, channel: &str) -> f64 {
+    let o = &report().options;
+    let mut p = Params::preset(name).unwrap();
+    p.simulation.duration_s = o.duration_s;
+    let run = railvib::solver::simulate(&p, &mut |_| true).expect("the preset runs");
+    let rep = RunReport::build(&p, &run, &report_options(o));
+    rep.channel(channel)
+        .expect("a channel of the run")
+        .peak
+        .max_abs
+}
+
+#[test]
+fn the_shortened_study_runs_every_case_but_the_sensitivity() {
+    let ids: Vec<&str> = report().cases.iter().map(|c| c.case.id()).collect();
+    assert_eq!(
+        ids,
+        [
+            "even",
+            "rough",
+            "even-local",
+            "paper",
+            "paper-rough",
+            "paper-local",
+            "paper-fe",
+            "paper-rough-fe",
+            "paper-haversine",
+            "paper-rough-haversine"
+        ]
+    );
+}
+
+#[test]
+fn the_papers_model_column_is_a_direct_run_of_its_preset() {
+    // Truth: the presets run directly (Params::preset, simulate, RunReport over the study's
+    // window), not through the study. Even-track rows come from `paper`, rough-track rows
+    // from `paper-rough`, the rows without the rail path from `paper-local`; the full model's
+    // column from `table1` (Params::default()).
+    let rows = [
+        ("ws1.even.peak_z", "paper", "wheelset1.accel_z"),
+        ("ws2.even.peak_z", "paper", "wheelset2.accel_z"),
+        ("bogie1.even.peak_z", "paper", "bogie1.accel_z"),
+        ("ws2.rough.peak_z", "paper-rough", "wheelset2.accel_z"),
+        ("bogie1.rough.peak_z", "paper-rough", "bogie1.accel_z"),
+        ("ws2.local.peak_z", "paper-local", "wheelset2.accel_z"),
+    ];
+    for (id, preset, channel) in rows {
+        let direct = direct_peak(preset, channel);
+        let row = item(id).paper_model.expect("a paper's-model value");
+        eprintln!("{id}: study {row}, direct run of {preset} {direct}");
+        assert_eq!(row, direct, "{id}");
+    }
+    assert_eq!(
+        item("ws1.even.peak_z").railvib,
+        direct_peak("table1", "wheelset1.accel_z")
+    );
+    // And the ratio column is that value over the paper's.
+    let i = item("ws1.even.peak_z");
+    assert_eq!(i.paper_model_ratio, Some(i.paper_model.unwrap() / 240.0));
+}
+
+#[test]
+fn the_steps_multiply_to_the_change_from_the_papers_model_to_the_full_model() {
+    let r = report();
+    let case = |c: StudyCase| r.cases.iter().find(|x| x.case == c).unwrap();
+    let mut with_steps = 0;
+    for i in &r.items {
+        let (Some(pm), full) = (i.paper_model, i.railvib) else {
+            panic!("{}: no paper's-model value", i.id)
+        };
+        if i.steps.is_empty() {
+            // Only where a factor has no meaning: a value of zero (bogie 2's pitch on the
+            // paper's model, symmetric wheelsets 3 and 4 on even stacks).
+            assert!(
+                pm == 0.0 || full == 0.0,
+                "{}: no steps for {pm} → {full}",
+                i.id
+            );
+            continue;
+        }
+        with_steps += 1;
+        // Truth: the product of the steps' factors is the whole change, a telescoping
+        // product of ratios (each step's factor the geometric mean of its two paths).
+        let product: f64 = i.steps.iter().map(|s| s.factor).product();
+        let total = full / pm;
+        assert!(
+            (product / total - 1.0).abs() < 1e-12,
+            "{}: steps multiply to {product}, the change is {total}",
+            i.id
+        );
+        for s in &i.steps {
+            for p in &s.paths {
+                assert!((p.factor - p.to / p.from).abs() <= 1e-15 * p.factor.abs());
+                if p.from_model == StudyModel::Paper {
+                    assert_eq!(p.from, pm, "{} {}", i.id, s.id);
+                }
+                if p.to_model == StudyModel::Full {
+                    assert_eq!(p.to, full, "{} {}", i.id, s.id);
+                }
+            }
+            let gm =
+                (s.paths.iter().map(|p| p.factor.ln()).sum::<f64>() / s.paths.len() as f64).exp();
+            assert!((s.factor / gm - 1.0).abs() < 1e-12, "{} {}", i.id, s.id);
+        }
+        let largest: Vec<_> = i.steps.iter().filter(|s| s.largest).collect();
+        assert_eq!(largest.len(), 1, "{}", i.id);
+        for s in &i.steps {
+            assert!(
+                s.factor.ln().abs() <= largest[0].factor.ln().abs(),
+                "{}",
+                i.id
+            );
+        }
+    }
+    assert!(with_steps >= 30, "{with_steps}");
+    // The paths are ratios of the named cases: ws1 even, the rail replaced with the paper's
+    // flat is `paper` → `paper-fe`; the flat replaced on the fe rail is `paper-fe` → `even`.
+    let ws1 = item("ws1.even.peak_z");
+    let ch = "wheelset1.accel_z";
+    let rail = ws1.steps.iter().find(|s| s.id == "rail").unwrap();
+    assert_eq!(rail.paths[0].from, case(StudyCase::Paper).peak(ch));
+    assert_eq!(rail.paths[0].to, case(StudyCase::PaperFe).peak(ch));
+    assert_eq!(rail.paths[1].from, case(StudyCase::PaperHaversine).peak(ch));
+    assert_eq!(rail.paths[1].to, case(StudyCase::Even).peak(ch));
+    let flat = ws1.steps.iter().find(|s| s.id == "flat").unwrap();
+    assert_eq!(flat.paths[1].from, case(StudyCase::PaperFe).peak(ch));
+    // On the local track only the flat changes, in one step: `paper-local` → `even-local`.
+    let local = item("ws2.local.peak_z");
+    assert_eq!(local.steps.len(), 1);
+    assert_eq!(local.steps[0].id, "flat");
+    assert_eq!(local.steps[0].paths.len(), 1);
+    let ch = "wheelset2.accel_z";
+    assert_eq!(
+        local.steps[0].factor,
+        case(StudyCase::EvenLocal).peak(ch) / case(StudyCase::PaperLocal).peak(ch)
+    );
+    assert_eq!(
+        StudyCase::of(StudyModel::PaperFe, StudyTrack::EvenLocal),
+        Some(StudyCase::PaperLocal)
+    );
+}
+
+/// A column of railvib's values.
+type Column = dyn Fn(&railvib::study::StudyItem) -> Option<f64>;
+
+#[test]
+fn the_agreement_counts_count_what_their_line_says() {
+    let r = report();
+    // The paper's section 3 gives or implies 25 numbers that the study compares.
+    const NUMERIC: usize = 25;
+    // Counted here afresh: |log(value / paper)| ≤ log(f).
+    let count = |value: &Column, f: f64| {
+        r.items
+            .iter()
+            .filter_map(|i| Some((value(i)?, i.paper?)))
+            .filter(|(v, p)| (v / p).ln().abs() <= f.ln() + 1e-15)
+            .count()
+    };
+    let lines = render::tables(r).summary;
+    assert_eq!(lines.len(), r.agreement.len());
+    let columns: [(&str, &Column); 2] = [
+        ("paper_model", &|i| i.paper_model),
+        ("railvib", &|i| Some(i.railvib)),
+    ];
+    for (k, (column, value)) in columns.into_iter().enumerate() {
+        let a = &r.agreement[k];
+        assert_eq!(a.column, column);
+        assert_eq!(a.compared, NUMERIC, "{column}");
+        assert_eq!(a.within_1_5, count(value, 1.5), "{column}");
+        assert_eq!(a.within_2, count(value, 2.0), "{column}");
+        assert!(a.within_1_5 <= a.within_2);
+        let text: String = lines[k]
+            .iter()
+            .map(|s| match s {
+                render::Span::Text(t) | render::Span::Code(t) | render::Span::Strong(t) => {
+                    t.clone()
+                }
+                render::Span::Break => " ".into(),
+            })
+            .collect();
+        let says = format!(
+            ": {} of the {NUMERIC} numeric comparisons within ×1.5 of the paper, {} within ×2.",
+            a.within_1_5, a.within_2
+        );
+        assert!(text.ends_with(&says), "{text}");
+        eprintln!("{text}");
+    }
+    // The Markdown carries the same lines.
+    let md = render::markdown(r);
+    assert!(md.contains("numeric comparisons within ×1.5 of the paper"));
 }

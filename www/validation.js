@@ -1,9 +1,13 @@
 // The Validation view: the paper's study beside railvib's numbers and the analytical checks.
+// Every comparison three ways: the paper's number, railvib with the paper's assumptions (the
+// presets paper, paper-rough, paper-local), railvib's full model, with what each assumption
+// does to it and, at the top, how many comparisons fall within x1.5 and x2 of the paper.
 // It opens on the report shipped with the page (www/validation/study.json, written together
 // with docs/VALIDATION.md by pkg-scripts/validation.sh, so the two never disagree); "Run the
 // study in this browser" runs every case on the pool of module workers (pool.js, worker.js, up
 // to navigator.hardwareConcurrency at once), assembles the same report on the main thread and
-// draws the figures in the style of the paper's Figs. 5-11 with plotters.
+// draws the figures in the style of the paper's Figs. 5-11 with plotters, the paper's model
+// beside the full model.
 // The report, its tables, the figures' channels and windows are the core's (src/study/ through
 // the wasm study bindings); this module only lays them out.
 import {
@@ -55,7 +59,7 @@ export function createValidation(panel, { showProblem }) {
   const figures = el('section', { class: 'study-figures', id: 'study-figures', hidden: true, 'aria-labelledby': 'study-figures-title' });
 
   panel.append(
-    el('p', { class: 'note', text: 'railvib re-runs the study of section 3 of Steišūnas, Bureika & Gorbunov (2019) and sets its numbers beside the paper\'s (ratio, whether the direction of each finding holds, the most likely reason for a difference); the analytical checks set the engine, the excitations and the comfort analysis against closed forms. The discussion of every difference is in docs/VALIDATION.md of the repository, which holds the same tables.' }),
+    el('p', { class: 'note', text: 'railvib re-runs the study of section 3 of Steišūnas, Bureika & Gorbunov (2019) twice — with the paper\'s own assumptions (its 1 mm × 20 mm flat as an equivalent dip, its FE zone under the flat wheelset) and with railvib\'s full model (the 1 mm haversine flat, the continuous FE rail) — and sets both beside the paper\'s numbers: the ratios, what replacing each assumption does to the value, whether the direction of each finding holds, the most likely reason for a difference. The analytical checks set the engine, the excitations and the comfort analysis against closed forms. The discussion of every difference is in docs/VALIDATION.md of the repository, which holds the same tables.' }),
     el('div', { class: 'controls', role: 'group', 'aria-label': 'Run the study' },
       el('div', { class: 'buttons' }, runButton, cancelButton,
         el('span', { class: 'study-option' }, shortBox, el('label', { for: 'study-shortened', text: ' Shortened study (1.5 s runs instead of 10 s, no sensitivity case)' }))),
@@ -70,8 +74,12 @@ export function createValidation(panel, { showProblem }) {
   function showReport(report, origin) {
     const t = studyTables(report);
     const footer = t.footer ? el('p', { class: 'note' }, ...spans(t.footer)) : null;
+    // The agreement with the paper's numbers, one line per column of railvib's values, first.
+    const summary = el('ul', { class: 'study-summary', id: 'study-summary', 'aria-label': 'Agreement with the paper\'s numbers' },
+      ...t.summary.map((line) => el('li', {}, ...spans(line))));
     tables.replaceChildren(
       el('h3', { text: '1. The study' }),
+      summary,
       el('p', { class: 'study-intro' }, ...spans(t.intro)),
       ...t.study.map(tableOf),
       footer,
@@ -209,24 +217,26 @@ export function createValidation(panel, { showProblem }) {
   function buildFigures() {
     panels.length = 0;
     const nodes = figureList.map((f) => {
-      const grid = el('div', { class: 'panels' });
+      // One row per pair of panels: the paper's model beside the full model.
+      const pairs = new Map();
       for (const p of f.panels) {
+        if (!pairs.has(p.pair)) pairs.set(p.pair, el('div', { class: 'pair', 'data-pair': p.pair }));
         const data = p.curves.map(curveData).filter(Boolean);
         const canvas = el('canvas', { id: `chart-${p.id}`, role: 'img', 'aria-label': `${f.paper} ${p.title}` });
         const exports = exportButtons(canvas, p.id, (w, h) => seriesSvg(w, h, layoutOf(p, true), data),
           (text) => showProblem(`${f.paper}: ${text}`, 'validation'), [640, 280]);
         const legend = el('p', { class: 'legend' }, ...data.map((d) => el('span', { class: 'pick' },
           el('span', { class: 'swatch', style: `background:${d.colour}` }), d.label)));
-        grid.append(el('div', { class: 'panel', 'data-panel': p.id }, canvas, legend,
+        pairs.get(p.pair).append(el('div', { class: 'panel', 'data-panel': p.id, 'data-model': p.model }, canvas, legend,
           el('div', { class: 'chart-tools' }, exports)));
         panels.push({ canvas, layout: p, data, paper: f.paper });
       }
-      const moved = f.panels.filter((p) => p.shifted).map((p) => `(${p.letter}) ${p.t0}–${p.t1} s`);
+      const moved = f.panels.filter((p) => p.shifted && p.model === 'full').map((p) => `(${p.letter}) ${p.t0}–${p.t1} s`);
       const note = moved.length ? el('p', { class: 'note', text: `Shortened study: the paper's windows do not fit the ${f.panels[0].t1} s runs; shown instead: ${moved.join(', ')}.` }) : null;
       return el('figure', { class: 'chart study-figure', 'data-figure': f.id },
-        el('h4', { text: `${f.paper} — ${f.title}` }), note, grid, el('figcaption', { text: f.caption }));
+        el('h4', { text: `${f.paper} — ${f.title}` }), note, el('div', { class: 'panels' }, ...pairs.values()), el('figcaption', { text: f.caption }));
     });
-    figures.replaceChildren(el('h3', { id: 'study-figures-title', text: "3. Figures in the style of the paper's Figs. 5–11 (railvib's traces, this run)" }), ...nodes);
+    figures.replaceChildren(el('h3', { id: 'study-figures-title', text: "3. Figures in the style of the paper's Figs. 5–11: the paper's model beside railvib's full model (railvib's traces, this run)" }), ...nodes);
     figures.hidden = false;
     drawFigures();
   }

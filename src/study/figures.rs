@@ -3,12 +3,17 @@
 //! page draws each panel with plotters (`wasm::series`), the binding returns the channels that
 //! [`channels`] names for each case.
 //!
+//! Every panel comes twice, the paper's model (the presets `paper`, `paper-rough`,
+//! `paper-local`) beside railvib's full model, with the same channels and window: the two
+//! panels of a pair share [`FigurePanel::pair`], and their magnitudes differ too much (wheelset
+//! 2: tenths of a m/s² against tens) for one axis.
+//!
 //! The paper's windows (3.0–4.0 s for the wheelsets, 6.0–7.0 s for the bogies, 8.0–8.4 s and
 //! 4.0–10.0 s for the body) are kept when the runs are long enough; in a shortened study each
 //! window keeps its length, ends at the end of the run and starts no earlier than the settling
 //! time (the panel says so).
 
-use super::options::{StudyCase, StudyOptions};
+use super::options::{StudyCase, StudyModel, StudyOptions, StudyTrack};
 use crate::palette::{Colour, BLUE, BLUISH_GREEN, ORANGE, REDDISH_PURPLE, VERMILLION};
 use serde::Serialize;
 
@@ -34,8 +39,12 @@ pub struct FigureCurve {
 /// One panel: a chart with its own axes.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct FigurePanel {
-    /// Stable identifier, e.g. `fig5a`.
+    /// Stable identifier: `fig5a` for railvib's full model, `fig5a-paper` for the paper's.
     pub id: String,
+    /// The pair it belongs to: the id of the full model's panel (`fig5a` for both).
+    pub pair: String,
+    /// The model whose runs it draws ([`StudyModel::Paper`] or [`StudyModel::Full`]).
+    pub model: StudyModel,
     /// The paper's panel letter.
     pub letter: &'static str,
     /// Title drawn above the chart.
@@ -118,12 +127,31 @@ fn window(t0: f64, t1: f64, o: &StudyOptions) -> (f64, f64, bool) {
     }
 }
 
+/// The two models the figures draw, in the order of a pair.
+const MODELS: [StudyModel; 2] = [StudyModel::Paper, StudyModel::Full];
+
 struct Builder<'a> {
     figure: &'a str,
     options: &'a StudyOptions,
+    model: StudyModel,
 }
 
 impl Builder<'_> {
+    /// The case of this model on `track` (the full model's for the sensitivity track).
+    fn on(&self, track: StudyTrack) -> StudyCase {
+        StudyCase::of(self.model, track)
+            .or_else(|| StudyCase::of(StudyModel::Full, track))
+            .expect("the full model runs every track")
+    }
+
+    /// The rail of this model's even-track case, for legends.
+    fn rail(&self) -> &'static str {
+        match self.model {
+            StudyModel::Paper | StudyModel::PaperHaversine => "paper-zone",
+            _ => "fe",
+        }
+    }
+
     fn panel(
         &self,
         letter: &'static str,
@@ -133,10 +161,16 @@ impl Builder<'_> {
         curves: Vec<FigureCurve>,
     ) -> FigurePanel {
         let (t0, t1, shifted) = window(t0, t1, self.options);
+        let pair = format!("{}{letter}", self.figure);
         FigurePanel {
-            id: format!("{}{letter}", self.figure),
+            id: match self.model {
+                StudyModel::Full => pair.clone(),
+                m => format!("{pair}-{}", m.id()),
+            },
+            pair,
+            model: self.model,
             letter,
-            title: format!("({letter}) {title}"),
+            title: format!("({letter}) {title} — {}", self.model.label()),
             y_label: y_label.into(),
             t0,
             t1,
@@ -147,136 +181,242 @@ impl Builder<'_> {
     }
 }
 
-/// The figures of a study run with `options` (curves of cases it does not run are left out).
-pub fn figures(options: &StudyOptions) -> Vec<Figure> {
-    use StudyCase::*;
-    let b = |figure| Builder { figure, options };
-    let (f5, f6, f7, f8, f9, f10) = (
-        b("fig5"),
-        b("fig6"),
-        b("fig7"),
-        b("fig8"),
-        b("fig9"),
-        b("fig10"),
-    );
-    let ws12 = |case| {
+/// The panels of one figure for one model, in the paper's order.
+fn panels_of(fig: &str, b: &Builder) -> Vec<FigurePanel> {
+    use StudyTrack::{Even, EvenLocal, Rough};
+    let ws12 = |track| {
         vec![
-            curve(case, "wheelset1.accel_z", "wheelset 1", BLUE),
-            curve(case, "wheelset2.accel_z", "wheelset 2", VERMILLION),
+            curve(b.on(track), "wheelset1.accel_z", "wheelset 1", BLUE),
+            curve(b.on(track), "wheelset2.accel_z", "wheelset 2", VERMILLION),
         ]
     };
+    let one = |track, ch: &str, label: &str, colour| vec![curve(b.on(track), ch, label, colour)];
     let wheelsets = (3.0, 4.0);
     let bogies = (6.0, 7.0);
-    let mut figs = vec![
-        Figure {
-            id: "fig5".into(),
-            paper: "Fig. 5",
-            title: "Vertical accelerations of the wheelsets of bogie 1".into(),
-            caption: "As the paper's Fig. 5 (3.0–4.0 s): the flat on the left wheel of wheelset 1 strikes once a revolution; wheelset 2 feels it through the bogie and along the rail. The rough track's irregularity under wheelset 1 in (b).".into(),
-            panels: vec![
-                f5.panel("a", "even track", ACCEL, wheelsets, ws12(Even)),
-                f5.panel("b", "rail irregularities under wheelset 1, rough track", IRREGULARITY, wheelsets, irregularities(Rough)),
-                f5.panel("c", "rough track", ACCEL, wheelsets, ws12(Rough)),
-            ],
-        },
-        Figure {
-            id: "fig6".into(),
-            paper: "Fig. 6",
-            title: "Vertical acceleration of wheelset 2, even track: without and with the impact along the rail".into(),
-            caption: "As the paper's Fig. 6: (a) the local rail (separate stacks, wheelset 2 reached only through the bogie), (b) the fe rail (the impact travels along the rail). The paper gives no window; 3.0–4.0 s as in its Fig. 5.".into(),
-            panels: vec![
-                f6.panel("a", "local rail", ACCEL, wheelsets, vec![curve(EvenLocal, "wheelset2.accel_z", "wheelset 2, local rail", BLUISH_GREEN)]),
-                f6.panel("b", "fe rail", ACCEL, wheelsets, vec![curve(Even, "wheelset2.accel_z", "wheelset 2, fe rail", VERMILLION)]),
-            ],
-        },
-        Figure {
-            id: "fig7".into(),
-            paper: "Fig. 7",
-            title: "Roll accelerations of wheelsets 1 and 2".into(),
-            caption: "As the paper's Fig. 7: the one-sided flat rolls wheelset 1; wheelset 2's roll comes along the left rail. The paper gives no window; 3.0–4.0 s as in its Fig. 5.".into(),
-            panels: vec![
-                f7.panel("a", "wheelset 1, even track", ROLL, wheelsets, vec![curve(Even, "wheelset1.accel_roll", "wheelset 1", BLUE)]),
-                f7.panel("b", "wheelset 1, rough track", ROLL, wheelsets, vec![curve(Rough, "wheelset1.accel_roll", "wheelset 1", BLUE)]),
-                f7.panel("c", "wheelset 2, even track", ROLL, wheelsets, vec![curve(Even, "wheelset2.accel_roll", "wheelset 2", VERMILLION)]),
-                f7.panel("d", "wheelset 2, rough track", ROLL, wheelsets, vec![curve(Rough, "wheelset2.accel_roll", "wheelset 2", VERMILLION)]),
-            ],
-        },
-        Figure {
-            id: "fig8".into(),
-            paper: "Fig. 8",
-            title: "Vertical accelerations of the bogies".into(),
-            caption: "As the paper's Fig. 8 (6.0–7.0 s): bogie 1 carries the flat's wheelset; bogie 2 is reached through the body (and, in railvib's fe track, along the rails).".into(),
-            panels: vec![
-                f8.panel("a", "bogie 1, even track", ACCEL, bogies, vec![curve(Even, "bogie1.accel_z", "bogie 1", BLUE)]),
-                f8.panel("b", "bogie 2, even track", ACCEL, bogies, vec![curve(Even, "bogie2.accel_z", "bogie 2", VERMILLION)]),
-                f8.panel("c", "rail irregularities under wheelset 1, rough track", IRREGULARITY, bogies, irregularities(Rough)),
-                f8.panel("d", "bogie 1, rough track", ACCEL, bogies, vec![curve(Rough, "bogie1.accel_z", "bogie 1", BLUE)]),
-            ],
-        },
-        Figure {
-            id: "fig9".into(),
-            paper: "Fig. 9",
-            title: "Roll and pitch accelerations of bogie 1".into(),
-            caption: "As the paper's Fig. 9. The paper gives no window; 6.0–7.0 s as in its Fig. 8.".into(),
-            panels: vec![
-                f9.panel("a", "roll, even track", ROLL, bogies, vec![curve(Even, "bogie1.accel_roll", "bogie 1 roll", BLUE)]),
-                f9.panel("b", "roll, rough track", ROLL, bogies, vec![curve(Rough, "bogie1.accel_roll", "bogie 1 roll", BLUE)]),
-                f9.panel("c", "pitch, even track", PITCH, bogies, vec![curve(Even, "bogie1.accel_pitch", "bogie 1 pitch", VERMILLION)]),
-                f9.panel("d", "pitch, rough track", PITCH, bogies, vec![curve(Rough, "bogie1.accel_pitch", "bogie 1 pitch", VERMILLION)]),
-            ],
-        },
-        Figure {
-            id: "fig10".into(),
-            paper: "Fig. 10",
-            title: "Vertical acceleration of the car body (centre)".into(),
-            caption: "As the paper's Fig. 10: (a) even track, 8.0–8.4 s; (b) rough track and (c) its irregularities, 4.0–10.0 s. On the rough track the body follows the track; the flat's oscillations disappear in it.".into(),
-            panels: vec![
-                f10.panel("a", "even track", ACCEL, (8.0, 8.4), vec![curve(Even, "body.accel_z", "body", BLUE)]),
-                f10.panel("b", "rough track", ACCEL, (4.0, 10.0), vec![curve(Rough, "body.accel_z", "body", VERMILLION)]),
-                f10.panel("c", "rail irregularities under wheelset 1, rough track", IRREGULARITY, (4.0, 10.0), irregularities(Rough)),
-            ],
-        },
-    ];
-    let sperling_curve = |case: StudyCase, label: &str, colour: Colour| FigureCurve {
-        sperling: true,
-        ..curve(case, "body.accel_z", label, colour)
-    };
-    let mut sp = vec![
-        sperling_curve(Even, "even track", BLUE),
-        sperling_curve(Rough, "rough track", VERMILLION),
-        sperling_curve(EvenLocal, "even track, local rail", BLUISH_GREEN),
-    ];
-    if let Some(k) = options.sensitivity {
-        sp.push(sperling_curve(
-            RoughSensitivity,
-            &format!("rough track, {k}"),
-            ORANGE,
-        ));
+    match fig {
+        "fig5" => vec![
+            b.panel("a", "even track", ACCEL, wheelsets, ws12(Even)),
+            b.panel(
+                "b",
+                "rail irregularities under wheelset 1, rough track",
+                IRREGULARITY,
+                wheelsets,
+                irregularities(b.on(Rough)),
+            ),
+            b.panel("c", "rough track", ACCEL, wheelsets, ws12(Rough)),
+        ],
+        "fig6" => vec![
+            b.panel(
+                "a",
+                "local rail",
+                ACCEL,
+                wheelsets,
+                one(
+                    EvenLocal,
+                    "wheelset2.accel_z",
+                    "wheelset 2, local rail",
+                    BLUISH_GREEN,
+                ),
+            ),
+            b.panel(
+                "b",
+                &format!("{} rail", b.rail()),
+                ACCEL,
+                wheelsets,
+                one(
+                    Even,
+                    "wheelset2.accel_z",
+                    &format!("wheelset 2, {} rail", b.rail()),
+                    VERMILLION,
+                ),
+            ),
+        ],
+        "fig7" => vec![
+            b.panel(
+                "a",
+                "wheelset 1, even track",
+                ROLL,
+                wheelsets,
+                one(Even, "wheelset1.accel_roll", "wheelset 1", BLUE),
+            ),
+            b.panel(
+                "b",
+                "wheelset 1, rough track",
+                ROLL,
+                wheelsets,
+                one(Rough, "wheelset1.accel_roll", "wheelset 1", BLUE),
+            ),
+            b.panel(
+                "c",
+                "wheelset 2, even track",
+                ROLL,
+                wheelsets,
+                one(Even, "wheelset2.accel_roll", "wheelset 2", VERMILLION),
+            ),
+            b.panel(
+                "d",
+                "wheelset 2, rough track",
+                ROLL,
+                wheelsets,
+                one(Rough, "wheelset2.accel_roll", "wheelset 2", VERMILLION),
+            ),
+        ],
+        "fig8" => vec![
+            b.panel(
+                "a",
+                "bogie 1, even track",
+                ACCEL,
+                bogies,
+                one(Even, "bogie1.accel_z", "bogie 1", BLUE),
+            ),
+            b.panel(
+                "b",
+                "bogie 2, even track",
+                ACCEL,
+                bogies,
+                one(Even, "bogie2.accel_z", "bogie 2", VERMILLION),
+            ),
+            b.panel(
+                "c",
+                "rail irregularities under wheelset 1, rough track",
+                IRREGULARITY,
+                bogies,
+                irregularities(b.on(Rough)),
+            ),
+            b.panel(
+                "d",
+                "bogie 1, rough track",
+                ACCEL,
+                bogies,
+                one(Rough, "bogie1.accel_z", "bogie 1", BLUE),
+            ),
+        ],
+        "fig9" => vec![
+            b.panel(
+                "a",
+                "roll, even track",
+                ROLL,
+                bogies,
+                one(Even, "bogie1.accel_roll", "bogie 1 roll", BLUE),
+            ),
+            b.panel(
+                "b",
+                "roll, rough track",
+                ROLL,
+                bogies,
+                one(Rough, "bogie1.accel_roll", "bogie 1 roll", BLUE),
+            ),
+            b.panel(
+                "c",
+                "pitch, even track",
+                PITCH,
+                bogies,
+                one(Even, "bogie1.accel_pitch", "bogie 1 pitch", VERMILLION),
+            ),
+            b.panel(
+                "d",
+                "pitch, rough track",
+                PITCH,
+                bogies,
+                one(Rough, "bogie1.accel_pitch", "bogie 1 pitch", VERMILLION),
+            ),
+        ],
+        "fig10" => vec![
+            b.panel(
+                "a",
+                "even track",
+                ACCEL,
+                (8.0, 8.4),
+                one(Even, "body.accel_z", "body", BLUE),
+            ),
+            b.panel(
+                "b",
+                "rough track",
+                ACCEL,
+                (4.0, 10.0),
+                one(Rough, "body.accel_z", "body", VERMILLION),
+            ),
+            b.panel(
+                "c",
+                "rail irregularities under wheelset 1, rough track",
+                IRREGULARITY,
+                (4.0, 10.0),
+                irregularities(b.on(Rough)),
+            ),
+        ],
+        _ => {
+            let sperling_curve = |case: StudyCase, label: &str, colour: Colour| FigureCurve {
+                sperling: true,
+                ..curve(case, "body.accel_z", label, colour)
+            };
+            let mut sp = vec![
+                sperling_curve(b.on(Even), "even track", BLUE),
+                sperling_curve(b.on(Rough), "rough track", VERMILLION),
+                sperling_curve(b.on(EvenLocal), "even track, local rail", BLUISH_GREEN),
+            ];
+            if let (Some(k), StudyModel::Full) = (b.options.sensitivity, b.model) {
+                sp.push(sperling_curve(
+                    StudyCase::RoughSensitivity,
+                    &format!("rough track, {k}"),
+                    ORANGE,
+                ));
+            }
+            let mut p = b.panel(
+                "a",
+                "Sperling's index Wz, body centre",
+                "Wz",
+                (0.0, b.options.duration_s),
+                sp,
+            );
+            p.sperling = true;
+            vec![p]
+        }
     }
-    figs.push(Figure {
-        id: "fig11".into(),
-        paper: "Fig. 11",
-        title: "Sperling's index of the body per window".into(),
-        caption: format!(
+}
+
+/// The figures of a study run with `options` (curves of cases it does not run are left out):
+/// each panel for the paper's model, then the same panel for the full model.
+pub fn figures(options: &StudyOptions) -> Vec<Figure> {
+    let head = |id: &str, paper: &'static str, title: &str, caption: &str| {
+        Figure {
+        id: id.into(),
+        paper,
+        title: title.into(),
+        caption: format!("{caption} Left or above: the paper's model (presets paper, paper-rough, paper-local: its 1 mm × 20 mm dip, its FE zone); right or below: railvib's full model (the 1 mm haversine flat, the continuous fe rail)."),
+        panels: Vec::new(),
+    }
+    };
+    let mut figs = vec![
+        head("fig5", "Fig. 5", "Vertical accelerations of the wheelsets of bogie 1", "As the paper's Fig. 5 (3.0–4.0 s): the flat on the left wheel of wheelset 1 strikes once a revolution; wheelset 2 feels it through the bogie (and, on the fe rail, along the rail). The rough track's irregularity under wheelset 1 in (b)."),
+        head("fig6", "Fig. 6", "Vertical acceleration of wheelset 2, even track: without and with the rail between the wheelsets", "As the paper's Fig. 6: (a) the local rail (separate stacks, wheelset 2 reached only through the bogie), (b) the rail model of the FE track (the paper's zone ends in stiff supports before wheelset 2; railvib's fe rail carries the impact along). The paper gives no window; 3.0–4.0 s as in its Fig. 5."),
+        head("fig7", "Fig. 7", "Roll accelerations of wheelsets 1 and 2", "As the paper's Fig. 7: the one-sided flat rolls wheelset 1; on the fe rail wheelset 2's roll comes along the left rail. The paper gives no window; 3.0–4.0 s as in its Fig. 5."),
+        head("fig8", "Fig. 8", "Vertical accelerations of the bogies", "As the paper's Fig. 8 (6.0–7.0 s): bogie 1 carries the flat's wheelset; bogie 2 is reached through the body (and, on the fe rail, along the rails)."),
+        head("fig9", "Fig. 9", "Roll and pitch accelerations of bogie 1", "As the paper's Fig. 9. The paper gives no window; 6.0–7.0 s as in its Fig. 8."),
+        head("fig10", "Fig. 10", "Vertical acceleration of the car body (centre)", "As the paper's Fig. 10: (a) even track, 8.0–8.4 s; (b) rough track and (c) its irregularities, 4.0–10.0 s. On the rough track the body follows the track; the flat's oscillations disappear in it."),
+        head("fig11", "Fig. 11", "Sperling's index of the body per window", &format!(
             "As the paper's Fig. 11: Wz of the body centre (vertical, amplitude form) per {} s window, the paper's Table 2 classes shaded.",
             super::render::num(options.sperling_window_s.min(options.duration_s))
-        ),
-        panels: vec![FigurePanel {
-            id: "fig11a".into(),
-            letter: "a",
-            title: "Sperling's index Wz, body centre".into(),
-            y_label: "Wz".into(),
-            t0: 0.0,
-            t1: options.duration_s,
-            shifted: false,
-            sperling: true,
-            curves: sp,
-        }],
-    });
+        )),
+    ];
     let cases = options.cases();
     for f in &mut figs {
-        for p in &mut f.panels {
-            p.curves.retain(|c| cases.contains(&c.case));
+        let per_model: Vec<Vec<FigurePanel>> = MODELS
+            .iter()
+            .map(|&model| {
+                let b = Builder {
+                    figure: &f.id,
+                    options,
+                    model,
+                };
+                panels_of(&f.id, &b)
+            })
+            .collect();
+        for k in 0..per_model[0].len() {
+            for panels in &per_model {
+                let mut p = panels[k].clone();
+                p.curves.retain(|c| cases.contains(&c.case));
+                f.panels.push(p);
+            }
         }
     }
     figs
@@ -333,5 +473,48 @@ mod tests {
             }
         }
         assert!(channels(StudyCase::RoughSensitivity, &StudyOptions::shortened()).is_empty());
+    }
+
+    #[test]
+    fn every_panel_of_the_full_model_has_the_papers_model_beside_it() {
+        for o in [StudyOptions::default(), StudyOptions::shortened()] {
+            for f in figures(&o) {
+                assert_eq!(f.panels.len() % 2, 0, "{}", f.id);
+                for pair in f.panels.chunks(2) {
+                    let (paper, full) = (&pair[0], &pair[1]);
+                    assert_eq!(
+                        (paper.model, full.model),
+                        (StudyModel::Paper, StudyModel::Full)
+                    );
+                    assert_eq!(paper.pair, full.id, "{}", paper.id);
+                    assert_eq!(paper.id, format!("{}-paper", full.id));
+                    assert_eq!(
+                        (paper.t0, paper.t1, paper.sperling),
+                        (full.t0, full.t1, full.sperling)
+                    );
+                    let channels = |p: &FigurePanel| -> Vec<String> {
+                        p.curves
+                            .iter()
+                            .filter(|c| c.case != StudyCase::RoughSensitivity)
+                            .map(|c| c.channel.clone())
+                            .collect()
+                    };
+                    assert_eq!(channels(paper), channels(full), "{}", paper.id);
+                    for c in &paper.curves {
+                        assert_eq!(c.case.model(), StudyModel::Paper, "{}", paper.id);
+                    }
+                    for c in &full.curves {
+                        assert_eq!(c.case.model(), StudyModel::Full, "{}", full.id);
+                    }
+                }
+            }
+        }
+        let fig6 = &figures(&StudyOptions::default())[1];
+        assert_eq!(fig6.panels[2].curves[0].case, StudyCase::Paper);
+        assert_eq!(
+            fig6.panels[2].curves[0].label,
+            "wheelset 2, paper-zone rail"
+        );
+        assert_eq!(fig6.panels[0].curves[0].case, StudyCase::PaperLocal);
     }
 }

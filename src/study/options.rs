@@ -57,13 +57,15 @@ impl StudyOptions {
         self.duration_s < 10.0 - 1e-9
     }
 
-    /// The cases this study runs, in report order.
+    /// The cases this study runs, in report order: railvib's full model on the study's
+    /// tracks (the sensitivity case when [`StudyOptions::sensitivity`] is set), the paper's
+    /// model (the presets `paper`, `paper-rough`, `paper-local`), and the cases between them
+    /// that replace one of the paper's assumptions ([`StudyModel`]).
     pub fn cases(&self) -> Vec<StudyCase> {
-        let mut c = vec![StudyCase::Even, StudyCase::Rough, StudyCase::EvenLocal];
-        if self.sensitivity.is_some() {
-            c.push(StudyCase::RoughSensitivity);
-        }
-        c
+        StudyCase::ALL
+            .into_iter()
+            .filter(|c| *c != StudyCase::RoughSensitivity || self.sensitivity.is_some())
+            .collect()
     }
 
     /// The options must describe a study: a positive duration, a settling time inside it, a
@@ -88,12 +90,79 @@ impl StudyOptions {
     }
 }
 
-/// One run of the study: the paper's 80 km/h, Table 1 car, 1 mm flat on wheelset 1 left, on
-/// the track the case names.
+/// The track of a comparison: the paper's even and rough tracks, the even track without the
+/// rail path (the paper's Fig. 6a), and the rough track with the sensitivity spectrum.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum StudyTrack {
+    /// Even rails.
+    Even,
+    /// The study's rough track ([`StudyOptions::rough`]).
+    Rough,
+    /// Even rails, `local` stacks under every wheelset: the impact reaches wheelset 2 only
+    /// through the bogie (the paper's Fig. 6a, "mechanical impact, transmitted by track, was
+    /// not evaluated").
+    EvenLocal,
+    /// The rough track with [`StudyOptions::sensitivity`] (railvib's full model only).
+    RoughSensitivity,
+}
+
+/// The models the study compares. railvib's full model differs from the paper's in two
+/// assumptions — the flat (the paper's 1 mm × 20 mm equivalent dip against Wu & Thompson's
+/// 1 mm haversine, 85 mm long) and the rail (the paper's FE zone `paper-zone` against the
+/// continuous FE rail `fe`) — and the two models between them replace one each, so that every
+/// comparison can say which assumption moves it (on the `local` track of the Fig. 6a rows the
+/// rail is `local` in every model and only the flat changes).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum StudyModel {
+    /// The paper's model as published: the presets `paper`, `paper-rough`, `paper-local`.
+    Paper,
+    /// The paper's model with railvib's continuous FE rail (`fe`) instead of its FE zone.
+    PaperFe,
+    /// The paper's model with railvib's flat (the 1 mm haversine) instead of its equivalent
+    /// dip.
+    PaperHaversine,
+    /// railvib's full model: `Params::default()` (Table 1 with the documented extras).
+    Full,
+}
+
+impl StudyModel {
+    /// Every model, from the paper's to railvib's.
+    pub const ALL: [StudyModel; 4] = [
+        StudyModel::Paper,
+        StudyModel::PaperFe,
+        StudyModel::PaperHaversine,
+        StudyModel::Full,
+    ];
+
+    /// Stable identifier (`paper`, `paper-fe`, `paper-haversine`, `full`).
+    pub fn id(self) -> &'static str {
+        match self {
+            StudyModel::Paper => "paper",
+            StudyModel::PaperFe => "paper-fe",
+            StudyModel::PaperHaversine => "paper-haversine",
+            StudyModel::Full => "full",
+        }
+    }
+
+    /// The model in words.
+    pub fn label(self) -> &'static str {
+        match self {
+            StudyModel::Paper => "the paper's model",
+            StudyModel::PaperFe => "the paper's flat on the fe rail",
+            StudyModel::PaperHaversine => "the haversine flat on the paper-zone",
+            StudyModel::Full => "railvib's full model",
+        }
+    }
+}
+
+/// One run of the study: the paper's 80 km/h, Table 1 car, 1 mm flat on wheelset 1 left, one
+/// of the [`StudyModel`]s on one of the [`StudyTrack`]s.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum StudyCase {
-    /// Even track, `fe` rail.
+    /// Even track, `fe` rail (railvib's full model).
     Even,
     /// Rough track ([`StudyOptions::rough`]), `fe` rail.
     Rough,
@@ -101,16 +170,55 @@ pub enum StudyCase {
     EvenLocal,
     /// Rough track with [`StudyOptions::sensitivity`], `fe` rail.
     RoughSensitivity,
+    /// The paper's model, even track: the preset `paper`.
+    Paper,
+    /// The paper's model on the study's rough track: the preset `paper-rough`.
+    PaperRough,
+    /// The paper's model without the rail path: the preset `paper-local`.
+    PaperLocal,
+    /// The preset `paper` with the `fe` rail.
+    PaperFe,
+    /// The preset `paper-rough` with the `fe` rail.
+    PaperRoughFe,
+    /// The preset `paper` with railvib's haversine flat (and its time step).
+    PaperHaversine,
+    /// The preset `paper-rough` with railvib's haversine flat (and its time step).
+    PaperRoughHaversine,
 }
 
 impl StudyCase {
-    /// Stable identifier (`even`, `rough`, `even-local`, `rough-sensitivity`).
+    /// Every case, in report order (railvib's full model first, as the study had it before
+    /// the paper's model was added).
+    pub const ALL: [StudyCase; 11] = [
+        StudyCase::Even,
+        StudyCase::Rough,
+        StudyCase::EvenLocal,
+        StudyCase::RoughSensitivity,
+        StudyCase::Paper,
+        StudyCase::PaperRough,
+        StudyCase::PaperLocal,
+        StudyCase::PaperFe,
+        StudyCase::PaperRoughFe,
+        StudyCase::PaperHaversine,
+        StudyCase::PaperRoughHaversine,
+    ];
+
+    /// Stable identifier (`even`, `rough`, `even-local`, `rough-sensitivity`, `paper`,
+    /// `paper-rough`, `paper-local`, `paper-fe`, `paper-rough-fe`, `paper-haversine`,
+    /// `paper-rough-haversine`).
     pub fn id(self) -> &'static str {
         match self {
             StudyCase::Even => "even",
             StudyCase::Rough => "rough",
             StudyCase::EvenLocal => "even-local",
             StudyCase::RoughSensitivity => "rough-sensitivity",
+            StudyCase::Paper => "paper",
+            StudyCase::PaperRough => "paper-rough",
+            StudyCase::PaperLocal => "paper-local",
+            StudyCase::PaperFe => "paper-fe",
+            StudyCase::PaperRoughFe => "paper-rough-fe",
+            StudyCase::PaperHaversine => "paper-haversine",
+            StudyCase::PaperRoughHaversine => "paper-rough-haversine",
         }
     }
 
@@ -121,46 +229,127 @@ impl StudyCase {
             StudyCase::Rough => "rough track, fe rail",
             StudyCase::EvenLocal => "even track, local rail",
             StudyCase::RoughSensitivity => "rough track (sensitivity), fe rail",
+            StudyCase::Paper => "the paper's model, even track",
+            StudyCase::PaperRough => "the paper's model, rough track",
+            StudyCase::PaperLocal => "the paper's model, local rail",
+            StudyCase::PaperFe => "the paper's flat on the fe rail, even track",
+            StudyCase::PaperRoughFe => "the paper's flat on the fe rail, rough track",
+            StudyCase::PaperHaversine => "the haversine flat on the paper-zone, even track",
+            StudyCase::PaperRoughHaversine => "the haversine flat on the paper-zone, rough track",
         }
     }
 
     /// The case of an identifier ([`StudyCase::id`]).
     pub fn from_id(id: &str) -> Option<StudyCase> {
-        [
-            StudyCase::Even,
-            StudyCase::Rough,
-            StudyCase::EvenLocal,
-            StudyCase::RoughSensitivity,
-        ]
-        .into_iter()
-        .find(|c| c.id() == id)
+        StudyCase::ALL.into_iter().find(|c| c.id() == id)
     }
 
-    /// Relative cost of the case (for progress): the `local` track has 41 coordinates
-    /// against 913 and runs about ten times faster.
-    pub fn cost(self) -> f64 {
+    /// The case that runs `model` on `track`; `None` for the sensitivity track outside the
+    /// full model. On [`StudyTrack::EvenLocal`] the rail is `local` in every model: the
+    /// models that differ from the paper's only in the rail run [`StudyCase::PaperLocal`],
+    /// those with railvib's flat [`StudyCase::EvenLocal`].
+    pub fn of(model: StudyModel, track: StudyTrack) -> Option<StudyCase> {
+        use StudyCase::*;
+        use StudyModel as M;
+        use StudyTrack as T;
+        Some(match (model, track) {
+            (M::Full, T::Even) => Even,
+            (M::Full, T::Rough) => Rough,
+            (M::Full | M::PaperHaversine, T::EvenLocal) => EvenLocal,
+            (M::Full, T::RoughSensitivity) => RoughSensitivity,
+            (M::Paper, T::Even) => Paper,
+            (M::Paper, T::Rough) => PaperRough,
+            (M::Paper | M::PaperFe, T::EvenLocal) => PaperLocal,
+            (M::PaperFe, T::Even) => PaperFe,
+            (M::PaperFe, T::Rough) => PaperRoughFe,
+            (M::PaperHaversine, T::Even) => PaperHaversine,
+            (M::PaperHaversine, T::Rough) => PaperRoughHaversine,
+            (_, T::RoughSensitivity) => return None,
+        })
+    }
+
+    /// The case's track.
+    pub fn track(self) -> StudyTrack {
+        use StudyCase::*;
         match self {
-            StudyCase::EvenLocal => 0.1,
-            _ => 1.0,
+            Even | Paper | PaperFe | PaperHaversine => StudyTrack::Even,
+            Rough | PaperRough | PaperRoughFe | PaperRoughHaversine => StudyTrack::Rough,
+            EvenLocal | PaperLocal => StudyTrack::EvenLocal,
+            RoughSensitivity => StudyTrack::RoughSensitivity,
+        }
+    }
+
+    /// The model the case belongs to (on the `local` track [`StudyCase::PaperLocal`] is the
+    /// paper's and [`StudyCase::EvenLocal`] the full model's).
+    pub fn model(self) -> StudyModel {
+        use StudyCase::*;
+        match self {
+            Even | Rough | EvenLocal | RoughSensitivity => StudyModel::Full,
+            Paper | PaperRough | PaperLocal => StudyModel::Paper,
+            PaperFe | PaperRoughFe => StudyModel::PaperFe,
+            PaperHaversine | PaperRoughHaversine => StudyModel::PaperHaversine,
+        }
+    }
+
+    /// Relative cost of the case (for progress), against an `fe` run at the default time
+    /// step: proportional to the number of time steps (the paper's dip runs at half the
+    /// step), and per step the `paper-zone` (55 coordinates) and `local` (41) tracks cost
+    /// about a fifth of the `fe` track (913), the rough track's profile a little more.
+    /// Measured natively on 10 s runs (`railvib run`: `run_time_s` of summary.json).
+    pub fn cost(self) -> f64 {
+        use StudyCase::*;
+        match self {
+            Even | Rough | RoughSensitivity => 1.0,
+            EvenLocal | PaperHaversine => 0.2,
+            PaperRoughHaversine => 0.3,
+            Paper | PaperLocal => 0.4,
+            PaperRough => 0.5,
+            PaperFe => 1.8,
+            PaperRoughFe => 1.9,
         }
     }
 }
 
-/// The parameters of a case: `Params::default()` (Table 1 and the documented extras) with the
-/// study's duration, the case's rail model and irregularity.
+/// The parameters of a case.
+///
+/// - railvib's full model: `Params::default()` (Table 1 and the documented extras) with the
+///   study's duration, the case's rail model and irregularity;
+/// - the paper's model: the presets `paper`, `paper-rough` (on the study's rough track:
+///   [`StudyOptions::rough`] and [`StudyOptions::seed`], German low and seed 1 as in the
+///   preset by default) and `paper-local`, with the study's duration;
+/// - between them: the preset with the `fe` rail ([`StudyModel::PaperFe`]), or with the
+///   default flat and time step of `Params::default()` ([`StudyModel::PaperHaversine`]: the
+///   time step belongs to the flat, 1.25e-5 s resolves the 20 mm dip, 2.5e-5 s the 85 mm
+///   haversine; MODEL.md §7).
 pub fn case_params(case: StudyCase, options: &StudyOptions) -> Params {
-    let mut p = Params::default();
+    let preset = |name: &str| Params::preset(name).expect("the study's presets exist");
+    let mut p = match case.model() {
+        StudyModel::Full => Params::default(),
+        _ => preset(match case.track() {
+            StudyTrack::EvenLocal => "paper-local",
+            StudyTrack::Rough => "paper-rough",
+            _ => "paper",
+        }),
+    };
     p.simulation.duration_s = options.duration_s;
     p.irregularity.seed = options.seed;
-    match case {
-        StudyCase::Even => p.irregularity.kind = IrregularityKind::None,
-        StudyCase::Rough => p.irregularity.kind = options.rough,
-        StudyCase::EvenLocal => {
-            p.irregularity.kind = IrregularityKind::None;
-            p.track.rail_model = RailModel::Local;
+    p.irregularity.kind = match case.track() {
+        StudyTrack::Even | StudyTrack::EvenLocal => IrregularityKind::None,
+        StudyTrack::Rough => options.rough,
+        StudyTrack::RoughSensitivity => options.sensitivity.unwrap_or(options.rough),
+    };
+    match case.model() {
+        StudyModel::Full => {
+            if case.track() == StudyTrack::EvenLocal {
+                p.track.rail_model = RailModel::Local;
+            }
         }
-        StudyCase::RoughSensitivity => {
-            p.irregularity.kind = options.sensitivity.unwrap_or(options.rough)
+        StudyModel::Paper => {}
+        StudyModel::PaperFe => p.track.rail_model = RailModel::Fe,
+        StudyModel::PaperHaversine => {
+            let d = Params::default();
+            p.flats = d.flats;
+            p.simulation.time_step_s = d.simulation.time_step_s;
         }
     }
     p

@@ -5,7 +5,8 @@
 //! document therefore show the same cells.
 
 use super::checks::Check;
-use super::report::StudyReport;
+use super::options::StudyModel;
+use super::report::{Agreement, StudyItem, StudyReport, StudyStep};
 use serde::Serialize;
 use std::fmt::Write;
 
@@ -91,6 +92,9 @@ pub struct Table {
 pub struct StudyTables {
     /// The study's set-up in one paragraph (durations, roughness, version, shortened or not).
     pub intro: Cell,
+    /// The agreement with the paper's numbers, one line per column of railvib's values
+    /// ([`StudyReport::agreement`]).
+    pub summary: Vec<Cell>,
     /// Cases, items, Sperling per window.
     pub study: Vec<Table>,
     /// The wall time of the study, when it was measured.
@@ -119,13 +123,28 @@ pub fn tables(r: &StudyReport) -> StudyTables {
         intro.push(Span::Text(", sensitivity ".into()));
         intro.push(Span::Code(k.to_string()));
     }
-    intro.push(Span::Text(format!(". railvib {}.", r.version)));
+    intro.push(Span::Text(
+        ". Every comparison three ways: the paper's number; railvib with the paper's assumptions (the presets "
+            .into(),
+    ));
+    for (k, name) in ["paper", "paper-rough", "paper-local"].iter().enumerate() {
+        if k > 0 {
+            intro.push(Span::Text(", ".into()));
+        }
+        intro.push(Span::Code((*name).into()));
+    }
+    intro.push(Span::Text(format!(
+        "); railvib's full model; and what each of the two assumptions that separate them (the rail, the flat) does to the value. railvib {}.",
+        r.version
+    )));
+
+    let summary = r.agreement.iter().map(agreement_line).collect();
 
     let cases = Table {
         id: "cases",
-        caption: "The cases: Table 1 car, 80 km/h, 1 mm flat on wheelset 1 left".into(),
+        caption: "The cases: Table 1 car, 80 km/h, 1 mm flat on wheelset 1 left; the paper's model, railvib's full model and the two models between them".into(),
         caption_in_markdown: false,
-        columns: ["case", "track", "flat", "Sperling Wz (body)", "rating"]
+        columns: ["case", "model", "track", "flat", "Sperling Wz (body)", "rating"]
             .map(text)
             .to_vec(),
         rows: r
@@ -137,6 +156,7 @@ pub fn tables(r: &StudyReport) -> StudyTables {
                     key: c.case.id().into(),
                     cells: vec![
                         code(c.case.id()),
+                        text(c.case.model().label()),
                         text(&c.track),
                         text(&c.flat),
                         text(sp.map_or("–".into(), |x| num(x.overall))),
@@ -155,50 +175,24 @@ pub fn tables(r: &StudyReport) -> StudyTables {
         "§",
         "item",
         "unit",
-        "railvib",
         "paper",
         "paper says",
+        "railvib, paper's model",
         "ratio",
+        "railvib, full model",
+        "ratio",
+        "paper's model → full model: factor of each assumption",
     ]
     .map(text)
     .to_vec();
     columns.push(sens_label);
-    columns.extend(["direction", "note"].map(text));
+    columns.extend(["direction (paper's model / full)", "note"].map(text));
     let items = Table {
         id: "items",
-        caption: "railvib beside the paper (section 3): railvib's value, the paper's, the ratio and the most likely reason for a difference".into(),
+        caption: "The paper's numbers (section 3) beside railvib with the paper's assumptions and railvib's full model: the ratios to the paper, what replacing each assumption does, the most likely reason for a difference".into(),
         caption_in_markdown: false,
         columns,
-        rows: r
-            .items
-            .iter()
-            .map(|i| {
-                let dir = match i.agrees {
-                    Some(true) => text("holds"),
-                    Some(false) => vec![Span::Strong("differs".into())],
-                    None => text(""),
-                };
-                Row {
-                    key: i.id.clone(),
-                    cells: vec![
-                        text(i.section.split(' ').next().unwrap_or("")),
-                        vec![
-                            Span::Text(i.description.clone()),
-                            Span::Break,
-                            Span::Code(i.id.clone()),
-                        ],
-                        text(&i.unit),
-                        text(num(i.railvib)),
-                        text(opt(i.paper)),
-                        text(&i.paper_says),
-                        text(opt(i.ratio)),
-                        text(opt(i.railvib_sensitivity)),
-                        dir,
-                        text(&i.note),
-                    ],
-                }
-            })
-            .collect(),
+        rows: r.items.iter().map(item_row).collect(),
     };
 
     let mut sperling_rows = Vec::new();
@@ -240,12 +234,104 @@ pub fn tables(r: &StudyReport) -> StudyTables {
 
     StudyTables {
         intro,
+        summary,
         study: vec![cases, items, sperling],
         footer: r
             .wall_time_s
             .map(|t| text(format!("Wall time of the study: {t:.1} s."))),
         checks: checks_table(&r.checks),
     }
+}
+
+/// Whether the direction of a finding holds, as a cell's spans.
+fn direction(a: Option<bool>) -> Vec<Span> {
+    match a {
+        Some(true) => vec![Span::Text("holds".into())],
+        Some(false) => vec![Span::Strong("differs".into())],
+        None => vec![Span::Text("–".into())],
+    }
+}
+
+/// What the other assumption is along a path of a step (`with the dip`, `on fe`, …).
+fn path_context(step: &str, from: StudyModel) -> &'static str {
+    match (step, from) {
+        ("rail", StudyModel::Paper) => "with the dip",
+        ("rail", _) => "with the haversine",
+        (_, StudyModel::Paper) => "on paper-zone",
+        _ => "on fe",
+    }
+}
+
+/// The steps of an item: `rail × f (× a with the dip, × b with the haversine); flat × …`,
+/// the largest in bold.
+fn steps_cell(steps: &[StudyStep]) -> Cell {
+    let mut cell = Vec::new();
+    for (k, s) in steps.iter().enumerate() {
+        if k > 0 {
+            cell.push(Span::Text("; ".into()));
+        }
+        let head = format!("{} × {}", s.id, num(s.factor));
+        cell.push(if s.largest && steps.len() > 1 {
+            Span::Strong(head)
+        } else {
+            Span::Text(head)
+        });
+        if s.paths.len() > 1 {
+            let paths: Vec<String> = s
+                .paths
+                .iter()
+                .map(|p| format!("× {} {}", num(p.factor), path_context(&s.id, p.from_model)))
+                .collect();
+            cell.push(Span::Text(format!(" ({})", paths.join(", "))));
+        }
+    }
+    if cell.is_empty() {
+        cell.push(Span::Text("–".into()));
+    }
+    cell
+}
+
+fn item_row(i: &StudyItem) -> Row {
+    let mut dir = direction(i.paper_model_agrees);
+    dir.push(Span::Text(" / ".into()));
+    dir.extend(direction(i.agrees));
+    if i.agrees.is_none() && i.paper_model_agrees.is_none() {
+        dir = text("");
+    }
+    Row {
+        key: i.id.clone(),
+        cells: vec![
+            text(i.section.split(' ').next().unwrap_or("")),
+            vec![
+                Span::Text(i.description.clone()),
+                Span::Break,
+                Span::Code(i.id.clone()),
+            ],
+            text(&i.unit),
+            text(opt(i.paper)),
+            text(&i.paper_says),
+            text(opt(i.paper_model)),
+            text(opt(i.paper_model_ratio)),
+            text(num(i.railvib)),
+            text(opt(i.ratio)),
+            steps_cell(&i.steps),
+            text(opt(i.railvib_sensitivity)),
+            dir,
+            text(&i.note),
+        ],
+    }
+}
+
+/// One line of the agreement summary: `label: n of the N numeric comparisons within ×1.5 of
+/// the paper, m within ×2.`
+pub fn agreement_line(a: &Agreement) -> Cell {
+    vec![
+        Span::Strong(a.label.clone()),
+        Span::Text(format!(
+            ": {} of the {} numeric comparisons within ×1.5 of the paper, {} within ×2.",
+            a.within_1_5, a.compared, a.within_2
+        )),
+    ]
 }
 
 /// The analytical checks as a table.
@@ -319,6 +405,12 @@ pub fn markdown(r: &StudyReport) -> String {
     let t = tables(r);
     let mut s = String::new();
     let _ = writeln!(s, "{}\n", md_spans(&t.intro));
+    if !t.summary.is_empty() {
+        for line in &t.summary {
+            let _ = writeln!(s, "- {}", md_spans(line));
+        }
+        s.push('\n');
+    }
     for (k, table) in t.study.iter().enumerate() {
         if k > 0 {
             s.push('\n');

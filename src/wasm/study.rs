@@ -27,9 +27,8 @@ fn options_of(options: JsValue) -> Result<StudyOptions, JsError> {
 
 fn case_of(id: &str) -> Result<StudyCase, JsError> {
     StudyCase::from_id(id).ok_or_else(|| {
-        JsError::new(&format!(
-            "no study case \"{id}\" (even, rough, even-local, rough-sensitivity)"
-        ))
+        let known: Vec<&str> = StudyCase::ALL.iter().map(|c| c.id()).collect();
+        JsError::new(&format!("no study case \"{id}\" ({})", known.join(", ")))
     })
 }
 

@@ -255,7 +255,8 @@ pub fn a_shortened_case_through_the_binding_gives_the_cores_values() {
 
 pub fn a_study_assembled_through_the_binding_is_the_cores_report() {
     use railvib::study::{assemble, render, run_case, Check, StudyOptions, StudyReport};
-    // Short runs (0.3 s) keep the three fe and local cases quick.
+    // Short runs (0.3 s) keep the ten cases quick; each through the binding must equal the
+    // core's `run_case`.
     let o = StudyOptions {
         duration_s: 0.3,
         settle_s: 0.1,
@@ -269,7 +270,41 @@ pub fn a_study_assembled_through_the_binding_is_the_cores_report() {
         .iter()
         .map(|c| get(&c, "id").as_string().unwrap())
         .collect();
-    assert_eq!(ids, ["even", "rough", "even-local"]);
+    // Every case of the shortened study (no sensitivity case): railvib's full model, the
+    // paper's model (presets paper, paper-rough, paper-local) and the two between them.
+    assert_eq!(
+        ids,
+        [
+            "even",
+            "rough",
+            "even-local",
+            "paper",
+            "paper-rough",
+            "paper-local",
+            "paper-fe",
+            "paper-rough-fe",
+            "paper-haversine",
+            "paper-rough-haversine"
+        ]
+    );
+    // The page's pool runs `studyJobs`: the same cases, then the checks, each with the cost
+    // the core weighs its progress by.
+    let jobs: Array = wasm::study::study_jobs(js(&o))
+        .map_err(message)
+        .unwrap()
+        .into();
+    assert_eq!(jobs.length() as usize, ids.len() + 1);
+    for (k, case) in o.cases().into_iter().enumerate() {
+        let j = jobs.get(k as u32);
+        assert_eq!(get(&j, "id").as_string().as_deref(), Some(case.id()));
+        assert_eq!(get(&j, "cost").as_f64(), Some(case.cost()));
+    }
+    assert_eq!(
+        get(&jobs.get(ids.len() as u32), "kind")
+            .as_string()
+            .as_deref(),
+        Some("checks")
+    );
     let results = Array::new();
     let mut core_results = Vec::new();
     for case in o.cases() {
