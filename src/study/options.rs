@@ -294,18 +294,18 @@ impl StudyCase {
     /// Relative cost of the case (for progress), against an `fe` run at the default time
     /// step: proportional to the number of time steps (the paper's dip runs at half the
     /// step), and per step the `paper-zone` (55 coordinates) and `local` (41) tracks cost
-    /// about a fifth of the `fe` track (913), the rough track's profile a little more.
+    /// a fifth to a quarter of the `fe` track (913), the rough track's profile a little more.
     /// Measured natively on 10 s runs (`railvib run`: `run_time_s` of summary.json).
     pub fn cost(self) -> f64 {
         use StudyCase::*;
         match self {
             Even | Rough | RoughSensitivity => 1.0,
             EvenLocal | PaperHaversine => 0.2,
-            PaperRoughHaversine => 0.3,
-            Paper | PaperLocal => 0.4,
-            PaperRough => 0.5,
-            PaperFe => 1.8,
-            PaperRoughFe => 1.9,
+            PaperRoughHaversine | PaperLocal => 0.3,
+            Paper => 0.5,
+            PaperRough => 0.6,
+            PaperFe => 1.9,
+            PaperRoughFe => 2.1,
         }
     }
 }

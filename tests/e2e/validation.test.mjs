@@ -1,8 +1,10 @@
 // End-to-end tests of the Validation view: the shipped study (www/validation/study.json) as
-// tables without running anything, from the view button and from a link; the shortened study
-// run in this browser's workers with progress, fresh tables and the figures in the style of
-// the paper's Figs. 5-11; cancel stops every study worker. Every test fails on any console
-// error, page error or failed request.
+// tables without running anything, from the view button and from a link — every comparison
+// three ways (the paper, railvib with the paper's assumptions, railvib's full model) with the
+// agreement summary at the top; the shortened study run in this browser's workers with
+// progress, fresh tables and the figures in the style of the paper's Figs. 5-11, the paper's
+// model beside the full model; cancel stops every study worker. Every test fails on any
+// console error, page error or failed request.
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
 import { launch, open, screenshot, inkFraction, PHONE } from './browser.mjs';
@@ -33,7 +35,23 @@ async function until(what, predicate, timeout = 10_000) {
   }
 }
 
-/** The shipped tables: a row per item of the paper and per analytical check. */
+const ALL_CASES = ['even', 'rough', 'even-local', 'rough-sensitivity', 'paper', 'paper-rough', 'paper-local',
+  'paper-fe', 'paper-rough-fe', 'paper-haversine', 'paper-rough-haversine'];
+
+/** The agreement summary at the top: one line per column of railvib's values, each counting
+ * the numeric comparisons within x1.5 and x2 of the paper. */
+async function assertSummary(page) {
+  const lines = await page.$$eval('#study-summary li', (l) => l.map((x) => x.textContent));
+  assert.ok(lines.length >= 2, lines.join(' | '));
+  assert.match(lines[0], /^railvib with the paper's assumptions \(presets paper, paper-rough, paper-local\): \d+ of the 25 numeric comparisons within ×1\.5 of the paper, \d+ within ×2\.$/);
+  assert.match(lines[1], /^railvib's full model: \d+ of the 25 numeric comparisons within ×1\.5 of the paper, \d+ within ×2\.$/);
+  // At the top: before the first table.
+  const before = await page.$eval('#study-summary', (u) => Boolean(u.compareDocumentPosition(document.querySelector('#study-cases')) & Node.DOCUMENT_POSITION_FOLLOWING));
+  assert.ok(before, 'the summary comes before the tables');
+}
+
+/** The shipped tables: a row per item of the paper and per analytical check, three values a
+ * row (the paper's, the paper's model's, the full model's). */
 async function assertShippedTables(page) {
   await page.waitForSelector('#view-validation[data-source="shipped"] #study-items tbody tr');
   assert.equal(await page.isVisible('#view-validation'), true);
@@ -42,18 +60,25 @@ async function assertShippedTables(page) {
     assert.equal(await page.locator(`#study-items tr[data-key="${key}"]`).count(), 1, key);
   }
   assert.ok(await page.locator('#study-items tbody tr').count() >= 30);
+  const head = await page.$$eval('#study-items thead th', (c) => c.map((x) => x.textContent));
+  assert.equal(head[3], 'paper');
+  assert.equal(head[5], 'railvib, paper\'s model');
+  assert.equal(head[7], 'railvib, full model');
+  assert.match(head[9], /paper's model → full model/);
   const ws1 = await page.$eval('#study-items tr[data-key="ws1.even.peak_z"]', (r) => [...r.cells].map((c) => c.textContent));
   assert.match(ws1[1], /Wheelset 1 peak vertical acceleration, even track/);
-  assert.equal(ws1[4], '240', 'the paper\'s value');
-  assert.ok(Number(ws1[3]) > 50 && Number(ws1[6]) > 0, ws1.join(' | '));
-  assert.deepEqual(await page.$$eval('#study-cases tbody tr', (r) => r.map((x) => x.dataset.key)),
-    ['even', 'rough', 'even-local', 'rough-sensitivity']);
+  assert.equal(ws1[3], '240', 'the paper\'s value');
+  assert.ok(Number(ws1[5]) > 50 && Number(ws1[6]) > 0, `the paper's model: ${ws1.join(' | ')}`);
+  assert.ok(Number(ws1[7]) > 50 && Number(ws1[8]) > 0, `the full model: ${ws1.join(' | ')}`);
+  assert.match(ws1[9], /rail × [\d.]+ .*; flat × [\d.]+/, 'what each assumption does');
+  assert.deepEqual(await page.$$eval('#study-cases tbody tr', (r) => r.map((x) => x.dataset.key)), ALL_CASES);
   assert.ok(await page.locator('#study-checks tbody tr').count() >= 9);
   assert.match(await page.textContent('#study-checks'), /Winkler beam/);
   assert.match(await page.textContent('#study-checks caption'), /Analytical checks/);
   assert.ok(await page.locator('#study-items th[scope="row"]').count() >= 30, 'row headers');
-  assert.ok(await page.locator('#study-items th[scope="col"]').count() >= 10, 'column headers');
+  assert.ok(await page.locator('#study-items th[scope="col"]').count() >= 12, 'column headers');
   assert.match(await page.textContent('#study-source'), /shipped with this page — full study \(10 s runs/);
+  await assertSummary(page);
   assert.equal(await page.isHidden('#problems'), true, await page.textContent('#problems'));
 }
 
@@ -96,21 +121,28 @@ test('the shortened study runs in this browser with progress, new tables and the
     console.log(`# shortened study in the browser: ${seconds.toFixed(1)} s; ${await page.textContent('#study-status')}`);
     assert.match(await page.textContent('#study-source'), /run in this browser just now — shortened study \(1\.5 s runs\)/);
     assert.match(await page.textContent('.study-intro'), /shortened study/);
-    assert.deepEqual(await page.$$eval('#study-cases tbody tr', (r) => r.map((x) => x.dataset.key)), ['even', 'rough', 'even-local']);
+    assert.deepEqual(await page.$$eval('#study-cases tbody tr', (r) => r.map((x) => x.dataset.key)),
+      ALL_CASES.filter((c) => c !== 'rough-sensitivity'));
+    await assertSummary(page);
     assert.ok(await page.locator('#study-items tbody tr').count() >= 30);
     assert.ok(await page.locator('#study-checks tbody tr').count() >= 9);
     assert.match(await page.textContent('#study-tables'), /Wall time of the study: [\d.]+ s\./);
     assert.equal(await page.isHidden('#study-progress-box'), true);
     await until('the study workers to stop', async () => studyWorkers(page).length === 0);
     const canvases = await page.$$eval('#study-figures canvas', (c) => c.map((x) => x.id));
-    assert.ok(canvases.length >= 20, canvases.join());
-    for (const id of ['chart-fig5a', 'chart-fig5b', 'chart-fig6a', 'chart-fig8d', 'chart-fig10b', 'chart-fig11a']) {
+    assert.ok(canvases.length >= 40, canvases.join());
+    // Every panel twice: the paper's model beside the full model, in one row.
+    for (const id of ['chart-fig5a', 'chart-fig5a-paper', 'chart-fig5b', 'chart-fig6a', 'chart-fig6b-paper', 'chart-fig8d', 'chart-fig10b', 'chart-fig11a', 'chart-fig11a-paper']) {
       assert.ok(canvases.includes(id), id);
       assert.equal(await page.getAttribute(`#${id}`, 'data-drawn'), 'true', id);
       const size = await page.$eval(`#${id}`, (c) => ({ w: c.width, cw: c.clientWidth }));
       assert.equal(size.w, size.cw * 2, `${id} at devicePixelRatio`);
       assert.ok(await inkFraction(page, `#${id}`) > 0.01, `${id} is nearly blank`);
     }
+    assert.deepEqual(await page.$$eval('[data-pair="fig5a"] .panel', (p) => p.map((x) => x.dataset.model)), ['paper', 'full']);
+    const beside = await page.$$eval('[data-pair="fig5a"] .panel', (p) => p.map((x) => x.getBoundingClientRect().top));
+    assert.equal(beside[0], beside[1], 'on a laptop the two panels of a pair are side by side');
+    assert.match(await page.textContent('[data-panel="fig6b-paper"] .legend'), /paper-zone rail/);
     const [svg] = await Promise.all([page.waitForEvent('download'), page.click('[data-panel="fig5a"] button.svg')]);
     assert.equal(svg.suggestedFilename(), 'railvib-fig5a.svg');
     await page.locator('[data-figure="fig5"]').scrollIntoViewIfNeeded();
