@@ -100,8 +100,12 @@ fn across_fields(p: &Params, out: &mut Vec<Violation>) {
                 path: format!("flats.{i}.depth_m"),
                 value: format!("{}", f.depth_m),
                 constraint: format!(
-                    "must be less than 5 % of the wheel radius ({} m)",
-                    0.05 * v.wheel_radius_m
+                    "must be less than 5 % of the wheel radius ({} mm)",
+                    crate::params::display::to_display_text(
+                        // Rounded to a micrometre: the bound, not its last binary digit.
+                        (0.05 * v.wheel_radius_m * 1e6).round() / 1e6,
+                        3
+                    )
                 ),
             });
         }

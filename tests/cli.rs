@@ -206,7 +206,8 @@ fn the_papers_preset_is_printed_and_runs_with_its_warning() {
     assert_eq!(bad.status.code(), Some(2));
     let err = String::from_utf8_lossy(&bad.stderr);
     assert!(
-        err.contains("nope") && err.contains("table1, paper, paper-rough, paper-local"),
+        err.contains("nope")
+            && err.contains("table1, table1-rough, paper, paper-rough, paper-local"),
         "{err}"
     );
     assert!(bad.stdout.is_empty());

@@ -6,9 +6,11 @@
 //! allowed range (the checks across fields and against the model are `crate::validation`'s).
 //! The parameters know no physics: nothing here uses the model.
 
+pub mod display;
 pub mod measured;
 mod path;
 pub mod presets;
+pub mod scenario;
 pub mod spec;
 mod tree;
 mod wheel;
@@ -109,6 +111,31 @@ impl Params {
         serde_json::from_str(text).map_err(|e| ParamError::Parse(e.to_string()))
     }
 
+    /// Reads a parameter file as users have them: the parameter tree (`railvib defaults`, any
+    /// subset of it) or a run's `summary.json` (the page's "summary + parameters" download,
+    /// `railvib run`'s file), whose `params` it takes. Returns the parameters and which of
+    /// the two the file was (`parameters`, `summary`); a file that is neither is refused with
+    /// the reason (the JSON error with its line and column, or the unknown field).
+    pub fn from_parameter_file(text: &str) -> Result<(Params, &'static str), ParamError> {
+        let text = text.strip_prefix('\u{feff}').unwrap_or(text);
+        let mut doc: serde_json::Value =
+            serde_json::from_str(text).map_err(|e| ParamError::Parse(e.to_string()))?;
+        let is_summary = doc.get("params").is_some_and(|p| p.is_object())
+            && (doc.get("peaks").is_some() || doc.get("static").is_some());
+        let (tree, kind) = if is_summary {
+            (doc["params"].take(), "summary")
+        } else {
+            (doc, "parameters")
+        };
+        if !tree.is_object() {
+            return Err(ParamError::Parse(
+                "a parameter file is a JSON object (the tree of `railvib defaults` or a summary.json)".into(),
+            ));
+        }
+        let p = serde_json::from_value(tree).map_err(|e| ParamError::Parse(e.to_string()))?;
+        Ok((p, kind))
+    }
+
     /// The parameters as pretty JSON.
     pub fn to_json_pretty(&self) -> String {
         serde_json::to_string_pretty(self).expect("parameters always serialize")
@@ -180,6 +207,23 @@ mod tests {
                 assert!(s.options.contains(&s.default.as_str().unwrap()));
             }
         }
+    }
+
+    #[test]
+    fn a_parameter_file_is_a_tree_or_a_summary() {
+        let mut p = Params::default();
+        p.simulation.speed_km_per_h = 120.0;
+        let (q, kind) = Params::from_parameter_file(&p.to_json_pretty()).unwrap();
+        assert_eq!((q, kind), (p.clone(), "parameters"));
+        let summary = serde_json::json!({"peaks": {}, "static": {}, "params": p, "warnings": []});
+        let (q, kind) = Params::from_parameter_file(&summary.to_string()).unwrap();
+        assert_eq!((q.simulation.speed_km_per_h, kind), (120.0, "summary"));
+        let e = Params::from_parameter_file(r#"{"vehicle": {"mass": 3}}"#).unwrap_err();
+        assert!(e.to_string().contains("unknown field `mass`"), "{e}");
+        let e = Params::from_parameter_file("[1, 2]").unwrap_err();
+        assert!(e.to_string().contains("JSON object"), "{e}");
+        let e = Params::from_parameter_file("{\n  \"vehicle\": ").unwrap_err();
+        assert!(e.to_string().contains("line 2"), "{e}");
     }
 
     #[test]

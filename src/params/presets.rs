@@ -2,6 +2,8 @@
 //! (`railvib defaults --preset NAME`) and the page's list of presets.
 //!
 //! - `table1`: [`Params::default`], railvib's full model with Table 1 of the paper;
+//! - `table1-rough`: the same on the rough track of the study (German low interference,
+//!   seed 1);
 //! - `paper`: the paper's model as published: Table 1, the paper's flat as its equivalent
 //!   dip of 1 mm over 20 mm on the left wheel of wheelset 1, its FE zone (`paper-zone`),
 //!   80 km/h, even track;
@@ -24,13 +26,19 @@ pub struct Preset {
 }
 
 /// Every preset, in the order a list shows them.
-pub const PRESETS: [Preset; 4] = [
+pub const PRESETS: [Preset; 5] = [
     Preset {
         name: "table1",
         label: "Table 1 (railvib's full model)",
         description: "Table 1 of the paper with railvib's full model: FE rails along the whole \
                       car, a 1 mm haversine flat (Wu & Thompson 2002) on wheelset 1 left, \
                       80 km/h, even track",
+    },
+    Preset {
+        name: "table1-rough",
+        label: "Table 1 on a rough track",
+        description: "Table 1 with railvib's full model (preset table1) on the rough track of \
+                      the study: German low-interference spectrum, seed 1",
     },
     Preset {
         name: "paper",
@@ -65,6 +73,10 @@ impl Params {
         let mut p = Params::default();
         match name {
             "table1" => {}
+            "table1-rough" => {
+                p.irregularity.kind = IrregularityKind::GermanLow;
+                p.irregularity.seed = 1;
+            }
             "paper" | "paper-rough" | "paper-local" => {
                 let f = &mut p.flats[0];
                 f.shape = FlatShape::EquivalentDip;
@@ -112,6 +124,15 @@ mod tests {
         assert_eq!(p.track.rail_model, RailModel::PaperZone);
         assert_eq!(p.simulation.speed_km_per_h, 80.0);
         let e = Params::preset("paper2").unwrap_err().to_string();
-        assert!(e.contains("paper2") && e.contains("table1, paper, paper-rough, paper-local"));
+        assert!(
+            e.contains("paper2")
+                && e.contains("table1, table1-rough, paper, paper-rough, paper-local")
+        );
+        let r = Params::preset("table1-rough").unwrap();
+        assert_eq!(r.irregularity.kind, IrregularityKind::GermanLow);
+        assert_eq!(
+            (r.irregularity.seed, r.flats.clone()),
+            (1, Params::default().flats)
+        );
     }
 }

@@ -31,8 +31,18 @@ pub struct ParamSpec {
     pub group: &'static str,
     /// Short label for the form.
     pub label: &'static str,
-    /// Unit in SI notation ("kg", "N/m", ... or "" for dimensionless).
+    /// Unit in SI notation ("kg", "N/m", ... or "" for dimensionless): the unit of the
+    /// tree, the link and every file.
     pub unit: &'static str,
+    /// Unit in which the page shows and takes the value ("mm" for a flat's depth), the same
+    /// as `unit` where engineers use the SI unit.
+    pub display_unit: &'static str,
+    /// Power of ten from `unit` to `display_unit`: display = SI × 10^`display_exponent` (3 for
+    /// m → mm). A power of ten, so that the conversion is a shift of the decimal point and
+    /// exact both ways ([`crate::params::display`]).
+    pub display_exponent: i32,
+    /// 10^`display_exponent`, the factor display = SI × factor, for readers that want it.
+    pub display_factor: f64,
     /// Input kind.
     pub kind: Kind,
     /// The default value.
@@ -88,7 +98,7 @@ pub trait SpecValue: Sized {
     }
 }
 
-fn range_text(min: f64, max: f64, unit: &str) -> String {
+pub(crate) fn range_text(min: f64, max: f64, unit: &str) -> String {
     let u = if unit.is_empty() {
         String::new()
     } else {
@@ -117,7 +127,7 @@ impl SpecValue for f64 {
         None
     }
     fn describe(&self) -> String {
-        format!("{self}")
+        super::display::number_text(*self)
     }
 }
 
@@ -192,12 +202,15 @@ macro_rules! choice_enum {
 
 /// Declares one group of the parameter tree.
 ///
-/// Every field carries its default, unit, limits, label, help and source; the macro emits the
+/// Every field carries its default, unit (optionally the unit the page shows it in,
+/// `display "mm" 3`: the display unit and the power of ten from the unit to it), limits,
+/// label, help and source; the macro emits the
 /// struct (serde, `deny_unknown_fields`), `Default`, `specs(prefix)` and
 /// `push_range_violations(prefix, out)`.
 /// Fields listed under `extra` are serialized but have no form spec (e.g. imported data).
 #[macro_export]
 macro_rules! param_group {
+    (@first $x:expr $(, $rest:expr)* $(,)?) => { $x };
     (
         $(#[$meta:meta])*
         pub struct $name:ident [$group:literal] {
@@ -205,6 +218,7 @@ macro_rules! param_group {
                 $(#[doc = $doc:literal])*
                 $field:ident : $ty:ty = $default:expr ,
                     label $label:literal , unit $unit:literal ,
+                    $( display $dunit:literal $dexp:literal , )?
                     range [$min:expr , $max:expr] ,
                     source $source:literal ;
             )*
@@ -244,6 +258,9 @@ macro_rules! param_group {
                         group: $group,
                         label: $label,
                         unit: $unit,
+                        display_unit: $crate::param_group!(@first $($dunit,)? $unit),
+                        display_exponent: $crate::param_group!(@first $($dexp,)? 0),
+                        display_factor: $crate::params::display::factor($crate::param_group!(@first $($dexp,)? 0)),
                         kind: <$ty as SpecValue>::KIND,
                         default: d.$field.to_json(),
                         min: match <$ty as SpecValue>::KIND {

@@ -243,17 +243,17 @@ param_group! {
         /// Depth of the flat (largest radial depression of the wheel-centre path); 0 derives it
         /// from the length and shape (not for `equivalent-dip`, which needs both).
         depth_m: f64 = 0.001,
-            label "Depth (0 = from length)", unit "m", range [0.0, 0.01], source "Table 1 (h = 1 mm)";
+            label "Depth (0 = from length)", unit "m", display "mm" 3, range [0.0, 0.01], source "Table 1 (h = 1 mm)";
         /// Length of the flat along the tread; 0 derives it from the depth and shape (chord:
         /// 2·√(2Rd − d²); haversine: 4·√(R·d); rounded-edge: 2R·sin β, cos β = 1 − d/(R − r)).
         /// A depth and a length that do not fit the shape are refused with both alternatives;
         /// `equivalent-dip` needs both and takes them as given.
         length_m: f64 = 0.0,
-            label "Length (0 = from depth)", unit "m", range [0.0, 0.3], source "Wu & Thompson (2002): L = 4·√(R·d)";
+            label "Length (0 = from depth)", unit "m", display "mm" 3, range [0.0, 0.3], source "Wu & Thompson (2002): L = 4·√(R·d)";
         /// Radius r of the arcs that blend the edges of a `rounded-edge` flat into the tread
         /// (unused by the other shapes; r = 0 is the sharp chord).
         edge_radius_m: f64 = 0.1,
-            label "Edge radius (rounded-edge)", unit "m", range [0.0, 0.3], source "Table 1 (r = 0.1 m)";
+            label "Edge radius (rounded-edge)", unit "m", display "mm" 3, range [0.0, 0.3], source "Table 1 (r = 0.1 m)";
         /// Angle of the flat's centre on the wheel, measured from the contact point at t = 0
         /// in the direction of rolling: the flat first strikes after this angle has rolled.
         angle_deg: f64 = 180.0,

@@ -9,12 +9,15 @@
 //! - [`ride`]: Sperling's index and EN 12299 comfort of the body channels;
 //! - [`summary`]: the `summary.json` document;
 //! - [`csv`](mod@csv): the `channels.csv` table;
-//! - [`compare`]: statistics of a run for comparing two runs (B/A), as the page does.
+//! - [`compare`]: statistics of a run for comparing two runs (B/A), as the page does;
+//! - [`units`]: the channels' units as recorded and as shown (kN, mm), and the sidecar
+//!   `channels.units.csv`.
 
 pub mod compare;
 pub mod csv;
 pub mod ride;
 pub mod summary;
+pub mod units;
 
 pub use compare::{compare_digests, Comparison, RunDigest};
 pub use csv::{channels_csv, write_channels_csv, write_run_csv};

@@ -24,7 +24,18 @@ use system::System;
 /// assembled track and car. Quick (milliseconds: no excitation is built, no step taken), so
 /// the page calls it on every edit and marks the time step at its field.
 pub fn preflight(params: &Params) -> Vec<Violation> {
+    preflight_with_limit(params).0
+}
+
+/// The largest time step that is stable for the track and car of `params` (s), `None` when
+/// the parameters themselves are invalid (the page's help at the time-step field).
+pub fn stable_time_step(params: &Params) -> Option<f64> {
+    preflight_with_limit(params).1
+}
+
+fn preflight_with_limit(params: &Params) -> (Vec<Violation>, Option<f64>) {
     let mut out = params.violations();
+    let mut stable = None;
     if out.is_empty() {
         let sys = System::new(
             params,
@@ -32,6 +43,7 @@ pub fn preflight(params: &Params) -> Vec<Violation> {
             Excitations::none(),
         );
         let limit = stability::stable_time_step(&sys);
+        stable = Some(limit);
         let dt = params.simulation.time_step_s;
         if dt > limit {
             out.push(Violation {
@@ -46,7 +58,7 @@ pub fn preflight(params: &Params) -> Vec<Violation> {
             });
         }
     }
-    out
+    (out, stable)
 }
 use thiserror::Error;
 

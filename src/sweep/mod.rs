@@ -19,6 +19,7 @@
 //! - [`run`]: one job, the checks before any run, the assembly, the native sweep;
 //! - [`decision`]: the permissible speed from the rows;
 //! - [`result`]: `sweep.json`; [`csv`](mod@csv): `sweep.csv`;
+//! - [`reading`]: one run read against the limits (the page's results card);
 //! - [`error`]: what can go wrong.
 
 pub mod csv;
@@ -26,6 +27,7 @@ pub mod decision;
 pub mod error;
 pub mod grid;
 pub mod limits;
+pub mod reading;
 pub mod result;
 pub mod row;
 pub mod run;
@@ -41,6 +43,7 @@ pub use limits::{
     format_limit, LimitKind, Limits, DEFAULT_DYNAMIC_FACTOR_LIMIT, DEFAULT_FORCE_LIMIT_N,
     DEFAULT_SPERLING_LIMIT,
 };
+pub use reading::{read_run, Reading};
 pub use result::{SweepResult, FORMAT_VERSION};
 pub use row::{evaluated_wheels, row_from_report, row_from_result, Metrics, SpeedRow};
 pub use run::{
