@@ -19,6 +19,14 @@ timed "wasm-pack build (release, --target web)" \
     wasm-pack --quiet build --mode no-install --release --target web \
     --out-dir www/pkg --out-name railvib --no-pack
 say "www/pkg/railvib_bg.wasm: $(stat -c %s www/pkg/railvib_bg.wasm) bytes, $(gzip -9c www/pkg/railvib_bg.wasm | wc -c) gzipped"
+# The documentation and the source of this build, linked from the page's footer (not part of
+# the offline copy): docs/*.md and README.md as text, and a tarball of the tracked sources.
+mkdir -p www/pkg/docs
+cp README.md docs/*.md www/pkg/docs/
+tar --exclude='www/pkg' --sort=name --mtime='2000-01-01 00:00Z' --owner=0 --group=0 --numeric-owner \
+    -czf www/pkg/railvib-source.tar.gz Cargo.toml Cargo.lock README.md clippy.toml package.json \
+    package-lock.json webdriver.json src tests benches examples docs pkg-scripts www
+say "www/pkg/railvib-source.tar.gz: $(stat -c %s www/pkg/railvib-source.tar.gz) bytes; www/pkg/docs: $(ls www/pkg/docs | wc -l) files"
 # The build the page's offline copy belongs to (www/sw.js imports it): a hash of every file
 # the page is made of, so that a new build replaces the whole copy at once.
 stamp=$(cat www/*.html www/*.js www/*.css www/validation/study.json www/pkg/railvib.js \

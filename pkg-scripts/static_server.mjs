@@ -32,6 +32,8 @@ const TYPES = {
   '.svg': 'image/svg+xml',
   '.png': 'image/png',
   '.ts': 'text/plain; charset=utf-8',
+  '.md': 'text/plain; charset=utf-8',
+  '.gz': 'application/gzip',
 };
 
 async function locate(urlPath) {

@@ -2,30 +2,30 @@
 // with units, defaults, limits and help with the source all come from `specs()`; no value is
 // typed here. Fields are keyed by their dotted path (`vehicle.body_mass_kg`,
 // `flats.0.depth_m`), the same path the core's violations name.
+//
+// Each field is shown and typed in its display unit (the spec's `display_unit`: a flat's
+// depth in mm) while the tree it reads stays in SI: the conversions are the core's
+// (`toDisplay`, `fromDisplay`: the decimal point moved, exact both ways).
 
+import { toDisplay, fromDisplay } from './pkg/railvib.js';
 import { el } from './ui.js';
 
 const LIST_PREFIX = 'flats[].';
 
-/** Formats a spec number for help text: plain for ordinary magnitudes, else 1.2e7. */
-export function formatNumber(x) {
-  if (x === 0) return '0';
-  const a = Math.abs(x);
-  if (a >= 1e-3 && a < 1e6) return String(Number(x.toPrecision(6)));
-  return x.toExponential().replace('e+', 'e');
-}
-
 const idOf = (path) => `f-${path.replaceAll('.', '-')}`;
 
 function withUnit(value, spec) {
-  return spec.unit ? `${value} ${spec.unit}` : `${value}`;
+  return spec.display_unit ? `${value} ${spec.display_unit}` : `${value}`;
 }
+
+/** A spec number in the field's display unit, as text. */
+const shown = (x, spec) => (x === null || x === undefined ? '' : toDisplay(x, spec.display_exponent ?? 0));
 
 /** One field: label (with unit), input or select, error line, help line (with source). */
 function field(spec, path, value) {
   const id = idOf(path);
   const label = el('label', { for: id }, spec.label);
-  if (spec.unit) label.append(' ', el('span', { class: 'unit', text: `(${spec.unit})` }));
+  if (spec.display_unit) label.append(' ', el('span', { class: 'unit', text: `(${spec.display_unit})` }));
   let input;
   if (spec.kind === 'choice') {
     input = el('select', { id, name: path });
@@ -38,20 +38,22 @@ function field(spec, path, value) {
       type: 'number',
       inputmode: spec.kind === 'integer' ? 'numeric' : 'decimal',
       step: spec.kind === 'integer' ? 1 : 'any',
-      min: spec.min,
-      max: spec.max,
-      value: value ?? '',
+      min: shown(spec.min, spec),
+      max: shown(spec.max, spec),
+      value: shown(value, spec),
     });
+    input.dataset.exponent = String(spec.display_exponent ?? 0);
   }
   input.dataset.kind = spec.kind;
   input.setAttribute('aria-describedby', `${id}-err ${id}-help`);
   const limits = spec.kind === 'choice'
     ? `one of ${spec.options.join(', ')}`
-    : `from ${withUnit(formatNumber(spec.min), spec)} to ${withUnit(formatNumber(spec.max), spec)}`;
-  const deflt = spec.kind === 'choice' ? spec.default : withUnit(formatNumber(spec.default), spec);
+    : `from ${withUnit(shown(spec.min, spec), spec)} to ${withUnit(shown(spec.max, spec), spec)}`;
+  const deflt = spec.kind === 'choice' ? spec.default : withUnit(shown(spec.default, spec), spec);
   const help = el('p', { class: 'help', id: `${id}-help` },
     `${spec.help} `,
-    el('span', { class: 'meta', text: `Default ${deflt}, ${limits}. Source: ${spec.source}.` }));
+    el('span', { class: 'meta', text: `Default ${deflt}, ${limits}. Source: ${spec.source}.` }),
+    el('span', { class: 'meta live', hidden: true }));
   const error = el('p', { class: 'error', id: `${id}-err`, hidden: true });
   return el('div', { class: 'field', 'data-path': path }, label, input, error, help);
 }
@@ -62,6 +64,7 @@ function field(spec, path, value) {
  */
 export function buildForm(form, specs, defaults, onChange, parseMeasured) {
   let measured = null;
+  let measuredRefusal = null; // why the last profile file was refused, kept through every check
   const groups = new Map();
   for (const spec of specs) {
     if (!groups.has(spec.group)) groups.set(spec.group, []);
@@ -138,28 +141,42 @@ export function buildForm(form, specs, defaults, onChange, parseMeasured) {
       e.stopPropagation();
       const file = input.files?.[0];
       if (!file) return;
-      error.hidden = true;
       try {
         measured = parseMeasured(await file.text());
-        error.textContent = '';
+        measuredRefusal = null;
         note.textContent = `Loaded ${file.name}: ${measured.x_m.length} points from x = ${measured.x_m[0]} m to ${measured.x_m.at(-1)} m. Not carried by a shared link.`;
       } catch (err) {
         measured = null;
-        error.textContent = err.message ?? String(err);
-        error.hidden = false;
+        measuredRefusal = `${file.name} was refused: ${err.message ?? String(err)}`;
+        note.textContent = 'No measured profile loaded. CSV columns x_m,left_m,right_m; used when the kind is "measured".';
       }
+      showRefusal(error);
       onChange();
     });
     return el('div', { class: 'field', 'data-path': 'irregularity.measured' },
       el('label', { for: id, text: 'Measured profile (CSV)' }), input, error, note);
   }
 
-  /** Puts the values of `params` into the form (the flats list as given). */
+  /** The refusal of the last profile file, first in the upload's error line. */
+  function showRefusal(error) {
+    error.replaceChildren();
+    if (measuredRefusal) error.append(measuredRefusal);
+    error.hidden = !measuredRefusal;
+  }
+
+  /** Puts the values of `params` into the form (the flats list as given; a measured profile
+   * the tree carries, as from a parameter file, becomes the loaded profile). */
   function load(params) {
     renderFlats(params.flats ?? []);
     for (const input of form.querySelectorAll('input:not([data-skip]), select')) {
       const v = get(params, input.name);
-      if (v !== undefined && v !== null) input.value = String(v);
+      if (v === undefined || v === null) continue;
+      input.value = input.dataset.kind === 'choice' ? String(v) : toDisplay(v, Number(input.dataset.exponent));
+    }
+    if (params.irregularity?.measured) {
+      measured = params.irregularity.measured;
+      measuredRefusal = null;
+      form.querySelector('#f-irregularity-measured-help').textContent = `Loaded with the parameters: ${measured.x_m.length} points from x = ${measured.x_m[0]} m to ${measured.x_m.at(-1)} m.`;
     }
   }
 
@@ -175,9 +192,10 @@ export function buildForm(form, specs, defaults, onChange, parseMeasured) {
     params.flats = [];
     for (const input of form.querySelectorAll('input:not([data-skip]), select')) {
       const raw = input.value;
+      // A number in its display unit, read back to SI by the core; unreadable: null.
       const value = input.dataset.kind === 'choice'
         ? raw
-        : raw.trim() === '' ? null : Number(raw);
+        : fromDisplay(raw, Number(input.dataset.exponent)) ?? null;
       const parts = input.name.split('.');
       let node = params;
       for (let k = 0; k < parts.length - 1; k++) {
@@ -185,13 +203,17 @@ export function buildForm(form, specs, defaults, onChange, parseMeasured) {
         node[key] ??= {};
         node = node[key];
       }
-      node[parts.at(-1)] = Number.isNaN(value) ? null : value;
+      node[parts.at(-1)] = value;
     }
     if (params.irregularity?.kind === 'measured' && measured) params.irregularity.measured = measured;
     return params;
   }
 
-  /** Marks every violated field with its reason; returns the violations no field shows. */
+  /**
+   * Marks every violated field with its reason: `violations` as `explainViolations` tells
+   * them ({path, label, value, constraint, suggestion}, in the field's display unit). Returns
+   * the violations no field shows.
+   */
   function mark(violations) {
     for (const f of form.querySelectorAll('.field.invalid')) {
       f.classList.remove('invalid');
@@ -200,6 +222,8 @@ export function buildForm(form, specs, defaults, onChange, parseMeasured) {
       err.hidden = true;
       err.replaceChildren();
     }
+    const upload = form.querySelector('#f-irregularity-measured-err');
+    if (upload) showRefusal(upload);
     flatsError.hidden = true;
     flatsError.textContent = '';
     const elsewhere = [];
@@ -210,14 +234,14 @@ export function buildForm(form, specs, defaults, onChange, parseMeasured) {
         box.querySelector('input, select')?.setAttribute('aria-invalid', 'true');
         const err = box.querySelector('.error');
         const text = `${v.constraint} (is ${v.value})`;
-        if (err.childNodes.length) err.append(`; ${v.constraint}`);
+        if (err.childNodes.length) err.append('; ', text);
         else err.append(text);
         // A value the core says would do (the largest stable time step): one click sets it.
         if (v.suggestion != null) {
           const input = box.querySelector('input');
           const use = el('button', { type: 'button', class: 'suggest', text: `Use ${v.suggestion}` });
           use.addEventListener('click', () => {
-            input.value = String(v.suggestion);
+            input.value = v.suggestion;
             input.dispatchEvent(new Event('input', { bubbles: true }));
             input.focus();
           });
@@ -236,5 +260,26 @@ export function buildForm(form, specs, defaults, onChange, parseMeasured) {
     return elsewhere;
   }
 
-  return { read, mark, load, hasMeasured };
+  /** Opens the group of the field at `path` (or the flats' group) and puts the focus in it. */
+  function focusField(path) {
+    const box = form.querySelector(`.field[data-path="${CSS.escape(path)}"]`) ?? (path.startsWith('flats') ? flatsGroup : null);
+    if (!box) return false;
+    const group = box.closest('details.group') ?? box;
+    group.open = true;
+    for (let d = form.parentElement?.closest('details'); d; d = d.parentElement?.closest('details')) d.open = true;
+    const target = box.querySelector('input, select, button') ?? box.querySelector('summary');
+    target?.focus({ preventScroll: true });
+    box.scrollIntoView({ block: 'center' });
+    return true;
+  }
+
+  /** A note under the field at `path` (its help line), computed by the core: '' hides it. */
+  function note(path, text) {
+    const live = form.querySelector(`.field[data-path="${CSS.escape(path)}"] .help .live`);
+    if (!live) return;
+    live.textContent = text;
+    live.hidden = !text;
+  }
+
+  return { read, mark, load, hasMeasured, focusField, note };
 }

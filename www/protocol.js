@@ -2,7 +2,17 @@
 //
 // Requests, page -> worker:  { type, id, ...payload }
 //   specs     -> result { specs, defaults, version }: the parameter specs and Table 1 defaults
-//   run       { params } -> progress*, then result { time_s, names, units, samples, summary } | error
+//   run       { params } -> progress*, then result info | error: the run is kept in the worker
+//             (wasm memory) under the request's id; info is StoredRun.info() (summary,
+//             summary_json, digest, reading, names, units, display_units, duration_s, samples,
+//             engine_time_s, params) and its `run` is the id to ask about it:
+//   envelope  { run, names, t0, t1, columns } -> [{name, unit, x, y}]: the channels a chart
+//             draws, reduced in Rust to the min/max of each pixel column (Float64Arrays)
+//   values-at { run, names, t } -> {time_s, values}: the samples nearest t (a cursor)
+//   spectrum  { run, name, request } -> {frequency_hz, values, unit, …}: amplitude or PSD
+//   csv       { run } -> channels.csv text (every sample); units-csv { run } -> its sidecar
+//   forget    { run } -> true: frees a kept run
+//   memory    -> bytes of the worker's wasm memory
 //   sweep-job { params, job } -> progress*, then result row (the core's SpeedRow) | error: one
 //             run of a speed sweep (pool.js hands these to a pool of workers)
 //   cancel    (not sent: a request inside wasm cannot be interrupted; the page terminates the
@@ -17,6 +27,13 @@
 export const MSG = Object.freeze({
   SPECS: 'specs',
   RUN: 'run',
+  ENVELOPE: 'envelope',
+  VALUES_AT: 'values-at',
+  SPECTRUM: 'spectrum',
+  CSV: 'csv',
+  UNITS_CSV: 'units-csv',
+  FORGET: 'forget',
+  MEMORY: 'memory',
   SWEEP_JOB: 'sweep-job',
   CANCEL: 'cancel',
   STUDY_CASE: 'study-case',

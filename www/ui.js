@@ -1,7 +1,8 @@
 // Small DOM helpers shared by the views: elements, number and time formatting for display,
-// the estimate of the time left, downloads, the SVG/PNG export buttons of a chart, and the
-// redraw of charts when their box changes width. Nothing here computes results: the numbers
-// shown are the core's.
+// the estimate of the time left, downloads, the SVG/PNG export buttons of a chart (the PNG
+// is the SVG drawn by the core, legend and all, rasterised), tables that scroll sideways
+// inside a visible box, a link that jumps to a form field, and the redraw of charts when
+// their box changes width. Nothing here computes results: the numbers shown are the core's.
 
 /** Creates an element with attributes (`class`, `text`, others verbatim; null, undefined and
  * false are left out, true is an empty attribute) and children (falsy ones skipped). */
@@ -43,24 +44,73 @@ export function download(blob, name) {
 }
 
 /**
+ * The PNG of an SVG document of `width` × `height` CSS pixels, rasterised at `scale` device
+ * pixels per CSS pixel (the screen's density, at least 2): a Promise of a Blob.
+ */
+export function svgToPng(text, width, height, scale = Math.max(2, devicePixelRatio || 1)) {
+  return new Promise((resolve, reject) => {
+    const url = URL.createObjectURL(new Blob([text], { type: 'image/svg+xml' }));
+    const img = new Image();
+    img.onload = () => {
+      const c = document.createElement('canvas');
+      c.width = Math.round(width * scale);
+      c.height = Math.round(height * scale);
+      const ctx = c.getContext('2d');
+      ctx.fillStyle = '#fff';
+      ctx.fillRect(0, 0, c.width, c.height);
+      ctx.drawImage(img, 0, 0, c.width, c.height);
+      URL.revokeObjectURL(url);
+      c.toBlob((b) => (b ? resolve(b) : reject(new Error('the PNG could not be made'))), 'image/png');
+    };
+    img.onerror = () => { URL.revokeObjectURL(url); reject(new Error('the SVG could not be drawn as PNG')); };
+    img.src = url;
+  });
+}
+
+/**
  * The export buttons of a chart: "Download SVG PNG". `svg(width, height)` returns the SVG
- * text drawn by the core at the canvas's size; the PNG is the canvas as drawn. Files are
- * named `railvib-<name>.svg|png`; a failure goes to `onError(text)`.
+ * text drawn by the core at the canvas's size (with its legend); the PNG is that SVG
+ * rasterised, so it carries the legend too. Files are named `railvib-<name>.svg|png`, `name`
+ * a string or a function called at each click (a name that says the scenario, so that a
+ * second export does not overwrite the first); a failure goes to `onError(text)`.
  */
 export function exportButtons(canvas, name, svg, onError, fallback = [800, 320]) {
   const svgButton = el('button', { type: 'button', class: 'svg', text: 'SVG' });
   const pngButton = el('button', { type: 'button', class: 'png', text: 'PNG' });
+  const nameOf = () => (typeof name === 'function' ? name() : name);
+  const size = () => [canvas.clientWidth || fallback[0], canvas.clientHeight || fallback[1]];
   svgButton.addEventListener('click', () => {
     try {
-      const text = svg(canvas.clientWidth || fallback[0], canvas.clientHeight || fallback[1]);
-      download(new Blob([text], { type: 'image/svg+xml' }), `railvib-${name}.svg`);
+      const text = svg(...size());
+      download(new Blob([text], { type: 'image/svg+xml' }), `railvib-${nameOf()}.svg`);
     } catch (err) {
       onError(err.message ?? String(err));
     }
   });
-  pngButton.addEventListener('click', () => canvas.toBlob((b) => b && download(b, `railvib-${name}.png`), 'image/png'));
+  pngButton.addEventListener('click', async () => {
+    const file = `railvib-${nameOf()}.png`;
+    try {
+      const [w, h] = size();
+      download(await svgToPng(svg(w, h), w, h), file);
+    } catch (err) {
+      // The canvas as drawn (without the SVG's legend) rather than nothing.
+      canvas.toBlob((b) => b && download(b, file), 'image/png');
+      onError(`${err.message ?? err}; the PNG is the chart as drawn`);
+    }
+  });
   return el('span', { class: 'exports' }, el('span', { text: 'Download ' }), svgButton, pngButton);
 }
+
+/**
+ * `table` inside a box that scrolls sideways where the table is wider than the screen, with
+ * a visible scroll bar; the box is focusable (keyboard scrolling) and named `label`.
+ */
+export function tableScroll(table, label) {
+  return el('div', { class: 'table-scroll', tabindex: '0', role: 'region', 'aria-label': label }, table);
+}
+
+/** `x` with `digits` significant digits and a unit: `286.6 kN`; '–' when there is none. */
+export const fmtUnit = (x, unit, digits = 4) => (Number.isFinite(x) ? `${fmt(x, digits)}${unit ? ` ${unit}` : ''}` : '–');
 
 /**
  * Calls `draw()` in the next animation frame whenever `element` changes width (rotation,

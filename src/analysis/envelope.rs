@@ -18,7 +18,7 @@ pub fn envelope(x: &[f64], y: &[f64], x0: f64, x1: f64, columns: usize) -> Vec<(
     }
     let (x, y) = (&x[lo..hi], &y[lo..hi]);
     let columns = columns.max(1);
-    if x.len() <= 2 * columns || !(x1 > x0) {
+    if x.len() <= 2 * columns || x1.partial_cmp(&x0) != Some(std::cmp::Ordering::Greater) {
         return x.iter().copied().zip(y.iter().copied()).collect();
     }
     let width = (x1 - x0) / columns as f64;

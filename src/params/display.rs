@@ -100,8 +100,8 @@ pub fn from_display_text(text: &str, exponent: i32) -> Option<f64> {
 pub struct Explained {
     /// Dotted path of the field (`flats.0.depth_m`), for the link to it.
     pub path: String,
-    /// The field's label as the form shows it: `Flat 1: Depth (0 = from length)`; the path
-    /// where no field has it (`flats`).
+    /// The field's label as the form shows it: `Flat 1: Depth (0 = from length)`, `Wheel
+    /// flats` for the list.
     pub label: String,
     /// The value given, in the display unit with the unit: `20 mm`; as the core gave it where
     /// it is not a number.
@@ -133,13 +133,23 @@ pub fn field_label(path: &str, spec: &ParamSpec) -> String {
     }
 }
 
+/// Labels of the paths a violation can name that are not fields of the specs.
+const OTHER_LABELS: [(&str, &str); 2] = [
+    ("irregularity.measured", "Measured profile (CSV)"),
+    ("flats", "Wheel flats"),
+];
+
 impl Params {
     /// `v` told in the field's label and display unit ([`Explained`]).
     pub fn explain(v: &Violation) -> Explained {
         let Some(spec) = Params::spec_of(&v.path) else {
+            let label = OTHER_LABELS
+                .iter()
+                .find(|(p, _)| *p == v.path)
+                .map_or(v.path.as_str(), |(_, l)| l);
             return Explained {
                 path: v.path.clone(),
-                label: v.path.clone(),
+                label: label.to_string(),
                 value: v.value.clone(),
                 constraint: v.constraint.clone(),
                 suggestion: v.suggestion.map(number_text),
@@ -256,7 +266,10 @@ mod tests {
             constraint: "at most 32 flats".into(),
             suggestion: None,
         });
-        assert_eq!((o.label.as_str(), o.value.as_str()), ("flats", "33 flats"));
+        assert_eq!(
+            (o.label.as_str(), o.value.as_str()),
+            ("Wheel flats", "33 flats")
+        );
     }
 
     #[test]

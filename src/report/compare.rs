@@ -19,6 +19,15 @@ pub struct RunDigest {
     pub sperling: BTreeMap<String, Option<f64>>,
     /// Per body channel: N_MV's vertical part 6·aZP95 (`None` where it could not be computed).
     pub n_mv_vertical_part: BTreeMap<String, Option<f64>>,
+    /// Static wheel loads (N), by wheel index.
+    #[serde(default)]
+    pub static_loads_n: Vec<f64>,
+    /// Static compression of the primary and the secondary suspension (m).
+    #[serde(default)]
+    pub deflection_m: Vec<f64>,
+    /// Natural frequencies on a rigid track (Hz), ascending.
+    #[serde(default)]
+    pub modes_hz: Vec<f64>,
 }
 
 /// The ratios B/A of two digests, for every name present in both.
@@ -30,6 +39,12 @@ pub struct Comparison {
     pub sperling: BTreeMap<String, Option<f64>>,
     /// Per body channel: N_MV's vertical part of B over that of A.
     pub n_mv_vertical_part: BTreeMap<String, Option<f64>>,
+    /// Per wheel (by index): static load of B over that of A.
+    pub static_loads: Vec<Option<f64>>,
+    /// Primary, secondary: static compression of B over that of A.
+    pub deflection: Vec<Option<f64>>,
+    /// Per mode (in ascending order): frequency of B over that of A.
+    pub modes_hz: Vec<Option<f64>>,
 }
 
 impl RunReport {
@@ -62,8 +77,22 @@ impl RunReport {
                     (c.channel.clone(), n)
                 })
                 .collect(),
+            static_loads_n: self.statics.wheel_loads_n.to_vec(),
+            deflection_m: vec![
+                self.statics.deflection.primary,
+                self.statics.deflection.secondary,
+            ],
+            modes_hz: self
+                .modes
+                .as_ref()
+                .map_or_else(Vec::new, |m| m.frequencies_hz.clone()),
         }
     }
+}
+
+/// B/A of two lists, item by item, as long as the shorter.
+fn pairwise(a: &[f64], b: &[f64]) -> Vec<Option<f64>> {
+    a.iter().zip(b).map(|(x, y)| ratio(*y, *x)).collect()
 }
 
 fn ratios(
@@ -92,6 +121,9 @@ pub fn compare_digests(a: &RunDigest, b: &RunDigest) -> Comparison {
             .collect(),
         sperling: ratios(&a.sperling, &b.sperling),
         n_mv_vertical_part: ratios(&a.n_mv_vertical_part, &b.n_mv_vertical_part),
+        static_loads: pairwise(&a.static_loads_n, &b.static_loads_n),
+        deflection: pairwise(&a.deflection_m, &b.deflection_m),
+        modes_hz: pairwise(&a.modes_hz, &b.modes_hz),
     }
 }
 
@@ -119,6 +151,9 @@ mod tests {
             ]),
             sperling: one(Some(2.0)),
             n_mv_vertical_part: one(None),
+            static_loads_n: vec![60e3, 0.0],
+            deflection_m: vec![0.05, 0.15],
+            modes_hz: vec![1.0, 2.0, 3.0],
         };
         let b = RunDigest {
             channels: BTreeMap::from([
@@ -127,6 +162,9 @@ mod tests {
             ]),
             sperling: one(Some(3.0)),
             n_mv_vertical_part: one(Some(1.0)),
+            static_loads_n: vec![66e3, 1.0],
+            deflection_m: vec![0.05, 0.3],
+            modes_hz: vec![1.5, 2.0],
         };
         let c = compare_digests(&a, &b);
         assert_eq!(c.channels["x"].max_abs, Some(1.5));
@@ -135,5 +173,8 @@ mod tests {
         assert_eq!(c.channels["zero"].max_abs, None);
         assert_eq!(c.sperling["body.accel_z"], Some(1.5));
         assert_eq!(c.n_mv_vertical_part["body.accel_z"], None);
+        assert_eq!(c.static_loads, [Some(1.1), None]);
+        assert_eq!(c.deflection, [Some(1.0), Some(2.0)]);
+        assert_eq!(c.modes_hz, [Some(1.5), Some(1.0)]);
     }
 }

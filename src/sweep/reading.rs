@@ -279,16 +279,29 @@ pub fn read_run(report: &RunReport, limits: &Limits) -> Result<Reading, SweepErr
             }
         })
         .collect();
-    let told = |r: &LimitReading| {
-        if r.value == "could not be computed" {
-            format!("the {} could not be computed", r.label)
+    let computed = |r: &LimitReading| r.value != "could not be computed";
+    let within = |r: &LimitReading| {
+        if computed(r) {
+            format!("the {} ({}, limit {})", r.label, r.value, r.limit_value)
         } else {
-            let sign = if r.holds { "≤" } else { ">" };
-            format!("the {} {} {sign} {}", r.label, r.value, r.limit_value)
+            format!("the {}", r.label)
         }
     };
-    let holding: Vec<String> = readings.iter().filter(|r| r.holds).map(told).collect();
-    let broken: Vec<String> = readings.iter().filter(|r| !r.holds).map(told).collect();
+    let beyond = |r: &LimitReading| {
+        if computed(r) {
+            format!(
+                "the {} is {}, above its limit of {}",
+                r.label, r.value, r.limit_value
+            )
+        } else {
+            format!(
+                "the {} could not be computed, which counts as failing",
+                r.label
+            )
+        }
+    };
+    let holding: Vec<String> = readings.iter().filter(|r| r.holds).map(within).collect();
+    let broken: Vec<String> = readings.iter().filter(|r| !r.holds).map(beyond).collect();
     let speed = to_display_text(report.params.simulation.speed_km_per_h, 0);
     let sentence = if readings.is_empty() {
         format!("At {speed} km/h: no limit of the speed sweep is on, so nothing is checked.")
@@ -300,13 +313,10 @@ pub fn read_run(report: &RunReport, limits: &Limits) -> Result<Reading, SweepErr
     } else {
         let mut s = format!("At {speed} km/h {}", and_list(&broken));
         if !holding.is_empty() {
-            s.push_str(&format!(
-                ", while {} hold{}",
-                and_list(&holding),
-                if holding.len() == 1 { "s" } else { "" }
-            ));
+            let verb = if holding.len() == 1 { "holds" } else { "hold" };
+            s.push_str(&format!("; {} {verb}", and_list(&holding)));
         }
-        s.push_str(": a speed sweep would not permit this speed.");
+        s.push_str(". A speed sweep would not permit this speed.");
         s
     };
     let impact = report
@@ -395,18 +405,32 @@ mod tests {
         );
 
         // A force limit of 1 N fails: the sentence says so and that a sweep would refuse.
-        let mut strict = Limits::default();
-        strict.force_limit_n = Some(1.0);
+        let strict = Limits {
+            force_limit_n: Some(1.0),
+            ..Limits::default()
+        };
         let r = read_run(&report, &strict).unwrap();
         assert!(!r.within_limits);
         assert!(
-            r.sentence.contains("the wheel–rail force") && r.sentence.contains("> 0.0 kN"),
+            r.sentence.contains("the wheel–rail force is")
+                && r.sentence.contains("above its limit of 0.0 kN"),
             "{}",
             r.sentence
         );
         assert!(r
             .sentence
-            .ends_with("a speed sweep would not permit this speed."));
+            .ends_with("A speed sweep would not permit this speed."));
+        // Every limit off: nothing is checked, and the sentence says so.
+        let off = Limits {
+            force_limit_n: None,
+            dynamic_factor_limit: None,
+            sperling_limit: None,
+            contact_loss_limit_s: None,
+        };
+        assert!(read_run(&report, &off)
+            .unwrap()
+            .sentence
+            .contains("no limit"));
 
         // The impact window: one wheel revolution 2πR/v (R = 0.4505 m, v = 80/3.6 m/s:
         // 0.1274 s) centred on the force peak, within the record.

@@ -8,24 +8,34 @@
 //! - [`specs`], [`defaults`], [`validate`]: the parameter tree for the form; [`set_param_text`]
 //!   and [`reset_param`] for the link; [`palette`], [`wheels`], [`max_flats`]: what the page
 //!   would otherwise type again;
+//! - [`presets`], [`preset`], [`scenario`], [`compare_labels`], [`to_display`],
+//!   [`from_display`], [`explain_violations`], [`read_param_file`], [`stable_time_step`],
+//!   [`display_units`]: presets, words for a run and for two, display units, messages by label
+//!   and parameter files, all the core's;
 //! - [`run`]: a run with its report, `channelsCsv` and `compareRuns` for its downloads and B/A;
+//! - [`store`]: a run kept in the worker that computed it, answering envelopes, read-outs,
+//!   spectra and the full CSV (what the page uses);
 //! - [`sweep`]: the speed sweep for the page's pool of workers (plan, one job, assemble);
 //!   [`sweep_chart`]: its charts against speed;
 //! - [`chart`]: charts drawn with plotters on a `<canvas>` (main thread only: plotters measures
-//!   text through `window.document`, which a worker lacks);
+//!   text through `window.document`, which a worker lacks); [`series`] time histories,
+//!   [`spectrum_chart`] spectra on log axes with the ride weightings;
 //! - [`study`]: the paper's study, one case at a time, its report, tables and figures.
 
 pub mod chart;
 mod input;
 pub mod run;
 pub mod series;
+pub mod spectrum_chart;
+pub mod store;
 pub mod study;
 pub mod sweep;
 pub mod sweep_chart;
 
 pub use run::run;
 
-use crate::params::{ParamError, Params, Violation, Wheel, MAX_FLATS};
+use crate::params::display::{from_display_text, to_display_text};
+use crate::params::{ParamError, Params, Violation, Wheel, MAX_FLATS, PRESETS};
 use serde::Serialize;
 use wasm_bindgen::prelude::*;
 
@@ -205,4 +215,112 @@ pub(crate) fn valid_params(params: JsValue) -> Result<Params, JsError> {
             list.join("; ")
         )))
     }
+}
+
+/// The presets of the parameters (`params::PRESETS`), in list order: `[{name, label,
+/// description}]`.
+#[wasm_bindgen]
+pub fn presets() -> Result<JsValue, JsError> {
+    hook();
+    to_js(&PRESETS)
+}
+
+/// The parameter tree of preset `name` (`Params::preset`); fails with the list of names.
+#[wasm_bindgen]
+pub fn preset(name: &str) -> Result<JsValue, JsError> {
+    hook();
+    let p = Params::preset(name).map_err(|e| JsError::new(&e.to_string()))?;
+    to_js(&p)
+}
+
+/// A parameter tree in a few words, `{text, slug}` (`Params::scenario`): for chart titles and
+/// file names.
+#[wasm_bindgen]
+pub fn scenario(params: JsValue) -> Result<JsValue, JsError> {
+    hook();
+    to_js(&typed_params(params)?.scenario())
+}
+
+/// What differs between two parameter trees, `{a, b, text, fields}`
+/// (`params::scenario::compare_labels`): `A: 80 km/h, 1 mm · B: 120 km/h, 2 mm`.
+#[wasm_bindgen(js_name = compareLabels)]
+pub fn compare_labels(a: JsValue, b: JsValue) -> Result<JsValue, JsError> {
+    hook();
+    to_js(&crate::params::scenario::compare_labels(
+        &typed_params(a)?,
+        &typed_params(b)?,
+    ))
+}
+
+/// An SI value as text in a display unit 10^`exponent` times smaller (a spec's
+/// `display_exponent`): the decimal point moved, exact.
+#[wasm_bindgen(js_name = toDisplay)]
+pub fn to_display(si: f64, exponent: i32) -> String {
+    to_display_text(si, exponent)
+}
+
+/// The SI value of a text typed in a display unit 10^`exponent` times smaller; `undefined`
+/// when the text is not a finite number.
+#[wasm_bindgen(js_name = fromDisplay)]
+pub fn from_display(text: &str, exponent: i32) -> Option<f64> {
+    from_display_text(text, exponent)
+}
+
+/// Violations (of [`validate`]) told with the field's label and in its display unit:
+/// `[{path, label, value, constraint, suggestion?}]` (`Params::explain`).
+#[wasm_bindgen(js_name = explainViolations)]
+pub fn explain_violations(violations: JsValue) -> Result<JsValue, JsError> {
+    hook();
+    let list: Vec<ViolationIn> = serde_wasm_bindgen::from_value(violations)
+        .map_err(|e| JsError::new(&format!("violations: {e}")))?;
+    let explained: Vec<_> = list
+        .into_iter()
+        .map(|v| {
+            Params::explain(&Violation {
+                path: v.path,
+                value: v.value,
+                constraint: v.constraint,
+                suggestion: v.suggestion,
+            })
+        })
+        .collect();
+    to_js(&explained)
+}
+
+#[derive(serde::Deserialize)]
+struct ViolationIn {
+    path: String,
+    value: String,
+    constraint: String,
+    #[serde(default)]
+    suggestion: Option<f64>,
+}
+
+/// Reads a parameter file's text (`Params::from_parameter_file`: the tree of `railvib
+/// defaults`, or a `summary.json`): `{params, kind}`; fails with the reason.
+#[wasm_bindgen(js_name = readParamFile)]
+pub fn read_param_file(text: &str) -> Result<JsValue, JsError> {
+    hook();
+    let (p, kind) = Params::from_parameter_file(text).map_err(|e| JsError::new(&e.to_string()))?;
+    to_js(&serde_json::json!({"params": p, "kind": kind}))
+}
+
+/// The largest stable time step (s) for the track and car of `params`
+/// (`solver::stable_time_step`); `undefined` when the parameters are invalid.
+#[wasm_bindgen(js_name = stableTimeStep)]
+pub fn stable_time_step(params: JsValue) -> Option<f64> {
+    hook();
+    let read = input::read(params).ok()?;
+    if !read.violations.is_empty() {
+        return None;
+    }
+    crate::solver::stable_time_step(&read.params)
+}
+
+/// The units shown otherwise than recorded: `[{unit, display_unit, display_exponent,
+/// display_factor}]` (`report::units`: N as kN, m as mm).
+#[wasm_bindgen(js_name = displayUnits)]
+pub fn display_units() -> Result<JsValue, JsError> {
+    hook();
+    to_js(&crate::report::units::display_units())
 }

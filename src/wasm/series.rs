@@ -4,11 +4,13 @@
 //! 5 kHz draws as fast as a short one and its peaks stay visible.
 
 use super::chart::{decimals, draw_err, draw_mesh, Surface, Theme};
-use super::hook;
+use super::{hook, to_js};
+use crate::analysis::envelope::envelope;
 use js_sys::{Array, Float64Array, Reflect};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
+use serde::Serialize;
 use wasm_bindgen::prelude::*;
 use web_sys::HtmlCanvasElement;
 
@@ -16,8 +18,52 @@ struct Curve {
     label: String,
     colour: RGBColor,
     dashed: bool,
+    /// Line width in CSS pixels (default 1.3, dashed 1.0).
+    width: Option<f64>,
+    /// Opacity 0–1 (default 1): a kept run "A" drawn wide and light under B stays readable.
+    alpha: f64,
     x: Vec<f64>,
     y: Vec<f64>,
+}
+
+/// Where the plot sits on the canvas and what it spans, for the page's cross-hair and zoom:
+/// the plotting area in CSS pixels from the canvas's top left, and its data ranges.
+#[derive(Serialize)]
+pub(crate) struct Mapping {
+    pub(crate) left: f64,
+    pub(crate) top: f64,
+    pub(crate) right: f64,
+    pub(crate) bottom: f64,
+    pub(crate) x0: f64,
+    pub(crate) x1: f64,
+    pub(crate) y0: f64,
+    pub(crate) y1: f64,
+    pub(crate) log_x: bool,
+    pub(crate) log_y: bool,
+}
+
+impl Mapping {
+    /// From a plotting area's backend pixel range and the data ranges.
+    pub(crate) fn new(
+        (px, py): (std::ops::Range<i32>, std::ops::Range<i32>),
+        scale: f64,
+        (x0, x1): (f64, f64),
+        (y0, y1): (f64, f64),
+        log: bool,
+    ) -> Mapping {
+        Mapping {
+            left: px.start as f64 / scale,
+            right: px.end as f64 / scale,
+            top: py.start as f64 / scale,
+            bottom: py.end as f64 / scale,
+            x0,
+            x1,
+            y0,
+            y1,
+            log_x: log,
+            log_y: log,
+        }
+    }
 }
 
 struct Band {
@@ -106,6 +152,12 @@ fn read(layout: &JsValue, series: &Array) -> Result<(ChartLayout, Vec<Curve>), J
             label: text(&c, "label"),
             colour: colour(&text(&c, "colour")),
             dashed: field(&c, "dashed").as_bool().unwrap_or(false),
+            width: field(&c, "width")
+                .as_f64()
+                .filter(|w| *w > 0.0 && *w < 20.0),
+            alpha: field(&c, "alpha")
+                .as_f64()
+                .map_or(1.0, |a| a.clamp(0.05, 1.0)),
             x,
             y,
         });
@@ -113,51 +165,12 @@ fn read(layout: &JsValue, series: &Array) -> Result<(ChartLayout, Vec<Curve>), J
     Ok((s, curves))
 }
 
-/// The points of one curve within [t0, t1], reduced to min and max per pixel column.
-pub fn decimate(x: &[f64], y: &[f64], t0: f64, t1: f64, columns: usize) -> Vec<(f64, f64)> {
-    let lo = x.partition_point(|&t| t < t0).saturating_sub(1);
-    let hi = (x.partition_point(|&t| t <= t1) + 1).min(x.len());
-    let (x, y) = (&x[lo..hi], &y[lo..hi]);
-    let columns = columns.max(1);
-    if x.len() <= 2 * columns {
-        return x.iter().copied().zip(y.iter().copied()).collect();
-    }
-    let width = (t1 - t0) / columns as f64;
-    let mut out = Vec::with_capacity(2 * columns + 2);
-    let mut i = 0;
-    while i < x.len() {
-        let col = ((x[i] - t0) / width).floor();
-        let (mut jmin, mut jmax) = (i, i);
-        let mut j = i;
-        while j < x.len() && ((x[j] - t0) / width).floor() == col {
-            if y[j] < y[jmin] {
-                jmin = j;
-            }
-            if y[j] > y[jmax] {
-                jmax = j;
-            }
-            j += 1;
-        }
-        let (a, b) = if jmin <= jmax {
-            (jmin, jmax)
-        } else {
-            (jmax, jmin)
-        };
-        out.push((x[a], y[a]));
-        if b != a {
-            out.push((x[b], y[b]));
-        }
-        i = j;
-    }
-    out
-}
-
 fn draw<DB: DrawingBackend>(
     root: DrawingArea<DB, Shift>,
     theme: Theme,
     layout: &ChartLayout,
     curves: &[Curve],
-) -> Result<(), JsError>
+) -> Result<Mapping, JsError>
 where
     DB::ErrorType: 'static,
 {
@@ -170,7 +183,7 @@ where
             if layout.steps {
                 c.x.iter().copied().zip(c.y.iter().copied()).collect()
             } else {
-                decimate(&c.x, &c.y, layout.t0, layout.t1, columns)
+                envelope(&c.x, &c.y, layout.t0, layout.t1, columns)
             }
         })
         .collect();
@@ -242,9 +255,8 @@ where
     )?;
     let mut labelled = false;
     for (c, pts) in curves.iter().zip(data) {
-        let style = c
-            .colour
-            .stroke_width(theme.px(if c.dashed { 1.0 } else { 1.3 }));
+        let width = c.width.unwrap_or(if c.dashed { 1.0 } else { 1.3 });
+        let style = c.colour.mix(c.alpha).stroke_width(theme.px(width));
         let pts: Vec<(f64, f64)> = if layout.steps {
             let mut s = Vec::new();
             for (k, &(t, y)) in pts.iter().enumerate() {
@@ -289,25 +301,38 @@ where
             .draw()
             .map_err(draw_err)?;
     }
+    let mapping = Mapping::new(
+        chart.plotting_area().get_pixel_range(),
+        theme.scale,
+        (layout.t0, layout.t1),
+        (ymin, ymax),
+        false,
+    );
     root.present().map_err(draw_err)?;
-    Ok(())
+    Ok(mapping)
 }
 
 /// Draws time series on `canvas` (sized to its CSS box times `devicePixelRatio`).
 ///
 /// `layout`: `{title, y_label, t0, t1, bands?: [{lo, hi, colour, label}], steps?: bool,
 /// legend?: bool}`;
-/// `series`: `[{label, colour: "#rrggbb", dashed?: bool, x: Float64Array, y: Float64Array}]`.
+/// `series`: `[{label, colour: "#rrggbb", dashed?: bool, width?: CSS px, alpha?: 0–1,
+/// x: Float64Array, y: Float64Array}]` (curves longer than two points per pixel column are
+/// reduced to their min/max envelope first).
+///
+/// Returns where the plot is, `{left, top, right, bottom}` in CSS pixels of the canvas, and
+/// what it spans, `{x0, x1, y0, y1, log_x, log_y}`: the page's cross-hair and zoom map the
+/// pointer to time and value with it.
 #[wasm_bindgen(js_name = drawSeries)]
 pub fn draw_series(
     canvas: HtmlCanvasElement,
     layout: JsValue,
     series: Array,
-) -> Result<(), JsError> {
+) -> Result<JsValue, JsError> {
     hook();
     let (layout, curves) = read(&layout, &series)?;
     let Surface { backend, theme } = Surface::prepare(canvas)?;
-    draw(backend.into_drawing_area(), theme, &layout, &curves)
+    to_js(&draw(backend.into_drawing_area(), theme, &layout, &curves)?)
 }
 
 /// The same chart as [`draw_series`] as an SVG document of `width` × `height` pixels.

@@ -19,6 +19,11 @@ test('a measured profile: bad CSV refused at the field, one too short for the ru
     await page.setInputFiles('#f-irregularity-measured', csv('bad.csv', 'x_m,left_m,right_m\n0,0,0\nzero,1,1\n'));
     await page.waitForSelector('#f-irregularity-measured-err:not([hidden])');
     assert.match(await page.textContent('#f-irregularity-measured-err'), /line 3: x_m = `zero` is not a number/);
+    // Choosing the measured kind keeps the file's own reason (not "no profile is loaded").
+    await page.selectOption('#f-irregularity-kind', 'measured');
+    await page.waitForFunction(() => document.querySelector('#status').textContent.includes('invalid value'));
+    assert.match(await page.textContent('#f-irregularity-measured-err'), /bad\.csv.*line 3: x_m = `zero` is not a number/s);
+    await page.selectOption('#f-irregularity-kind', 'none');
 
     // 0 … 1 m of rail: far shorter than 0.2 s at 80 km/h (4.4 m) needs.
     await page.setInputFiles('#f-irregularity-measured', csv('short.csv', 'x_m,left_m,right_m\n0,0,0\n0.5,0.0001,0\n1,0,0.0001\n'));
@@ -27,7 +32,7 @@ test('a measured profile: bad CSV refused at the field, one too short for the ru
     await page.fill('#f-simulation-duration_s', '0.2');
     await page.click('#run');
     await page.waitForFunction(() => /^Run refused/.test(document.querySelector('#status').textContent));
-    assert.match(await page.textContent('#status'), /irregularity\.measured/);
+    assert.match(await page.textContent('#status'), /Run refused: 1 invalid value \(Measured profile \(CSV\)\)/);
     const error = await page.textContent('#f-irregularity-measured-err');
     assert.match(error, /^measured profile covers x = 0 … 1 m but must cover 0 … 4\.44\d* m/);
     assert.match(await page.textContent('#share-note'), /measured irregularity profile .* does not travel in the link/);

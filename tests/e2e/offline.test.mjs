@@ -26,8 +26,9 @@ async function files(dir) {
 test('the service worker caches every file of the page', async () => {
   const sw = await readFile(join(WWW, 'sw.js'), 'utf8');
   const listed = new Set([...sw.matchAll(/^\s+'([^']+)',$/gm)].map((m) => m[1]));
-  // Type declarations, the worker itself and its build stamp are not loaded by the page.
-  const needed = (await files(WWW)).filter((f) => !/\.d\.ts$|^sw\.js$|^pkg\/build\.js$|\.gitignore$/.test(f));
+  // Type declarations, the worker itself and its build stamp are not loaded by the page; the
+  // documentation and the source shipped beside it are links, not needed to run offline.
+  const needed = (await files(WWW)).filter((f) => !/\.d\.ts$|^sw\.js$|^pkg\/build\.js$|\.gitignore$|^pkg\/docs\/|^pkg\/railvib-source\.tar\.gz$/.test(f));
   assert.deepEqual(needed.filter((f) => !listed.has(f)), [], 'files missing from sw.js FILES');
 });
 

@@ -29,7 +29,9 @@ test('the form is generated from the specs with the Table 1 defaults', async () 
     assert.equal(await page.inputValue(input('vehicle.body_pitch_inertia_kg_m2')), '2310000');
     assert.equal(await page.inputValue(input('suspension.primary_damping_n_s_per_m')), '13052');
     assert.equal(await page.inputValue(input('vehicle.wheel_radius_m')), '0.4505');
-    assert.equal(await page.inputValue(input('flats.0.depth_m')), '0.001');
+    // A flat's depth is entered in mm (the tree stays in SI: 0.001 m).
+    assert.equal(await page.inputValue(input('flats.0.depth_m')), '1');
+    assert.match(await page.textContent(`${field('flats.0.depth_m')} label`), /\(mm\)/);
     assert.equal(await page.inputValue(input('track.rail_model')), 'fe');
     const label = await page.textContent(`${field('vehicle.body_mass_kg')} label`);
     assert.match(label, /Car body mass\s*\(kg\)/);
@@ -68,7 +70,7 @@ test('an invalid value is marked at its field with the reason from Rust', async 
     await page.fill(input('vehicle.body_mass_kg'), '5');
     await page.waitForSelector(`${field('vehicle.body_mass_kg')}.invalid`);
     const error = await page.textContent(`${field('vehicle.body_mass_kg')} .error`);
-    assert.equal(error, 'must be between 1000 and 200000 kg (is 5)');
+    assert.equal(error, 'must be between 1000 and 200000 kg (is 5 kg)');
     assert.equal(await page.getAttribute(input('vehicle.body_mass_kg'), 'aria-invalid'), 'true');
     assert.match(await page.textContent('#status'), /^1 invalid value/);
     assert.ok(await page.$eval('[data-chart="flat-profile"]', (f) => f.classList.contains('stale')));
@@ -102,10 +104,10 @@ test('flats can be added, moved to another wheel and removed', async () => {
   await withPage(LAPTOP, async (page) => {
     await page.click('button.add');
     await page.waitForSelector(field('flats.1.depth_m'));
-    assert.equal(await page.inputValue(input('flats.1.depth_m')), '0.001', 'a new flat takes the spec defaults');
+    assert.equal(await page.inputValue(input('flats.1.depth_m')), '1', 'a new flat takes the spec defaults (mm)');
     await page.fill(input('flats.1.wheelset'), '3');
     await page.selectOption(input('flats.1.side'), 'right');
-    await page.fill(input('flats.1.depth_m'), '0.002');
+    await page.fill(input('flats.1.depth_m'), '2');
     await page.waitForFunction(() => document.querySelectorAll('.summary tbody tr').length === 2
       && document.querySelector('.summary tbody').innerText.includes('Wheelset 3, right'));
     const rows = await page.$$eval('.summary tbody tr', (r) => r.map((x) => x.innerText.split('\t')));

@@ -38,6 +38,9 @@ test('a short run completes in the worker and draws charts and the summary', asy
     assert.match(await page.textContent('#status'), /^Run complete: 0\.3 s simulated/);
     for (const id of ['wheelset-z', 'wheelset-roll', 'bogie-z', 'bogie-roll', 'bogie-pitch', 'body-z', 'contact', 'irregularity', 'sperling']) {
       const sel = `#chart-${id}`;
+      // A chart asks for its curves (and is drawn) when it comes into view.
+      await page.locator(sel).scrollIntoViewIfNeeded();
+      await page.waitForSelector(`${sel}[data-drawn="true"]`);
       assert.equal(await page.getAttribute(sel, 'data-drawn'), 'true', id);
       const size = await page.$eval(sel, (c) => ({ w: c.width, cw: c.clientWidth }));
       assert.equal(size.w, size.cw * 2, `${id} at devicePixelRatio`);
@@ -45,9 +48,10 @@ test('a short run completes in the worker and draws charts and the summary', asy
     }
     // The default 1 mm flat on wheelset 1 strikes: the left contact force peaks far above the
     // static wheel load (Table 1: about 61.6 kN).
+    // Shown in kN (the files stay in N).
     const contact = await tableRow(page, 'contact.w1_left.force');
-    assert.equal(contact[1], 'N');
-    assert.ok(Number(contact[2]) > 80e3, contact.join());
+    assert.equal(contact[1], 'kN');
+    assert.ok(Number(contact[2]) > 80, contact.join());
     const loads = await page.$$eval('table.loads tbody tr', (r) => r.map((x) => x.innerText.split('\t')));
     assert.equal(loads.length, 8);
     assert.ok(Math.abs(Number(loads[0][1]) - 61.6) < 2, loads[0].join());
@@ -98,8 +102,11 @@ test('an invalid field refuses the run with its message', async () => {
     await page.fill(input('simulation.speed_km_per_h'), '-3');
     await page.click('#run');
     await page.waitForFunction(() => document.querySelector('#status').textContent.startsWith('Run refused'));
-    assert.match(await page.textContent('#status'), /simulation\.speed_km_per_h/);
-    assert.match(await page.textContent(`${field('simulation.speed_km_per_h')} .error`), /must be between .* \(is -3\)/);
+    // Told by the field's label, with a link that jumps to the field.
+    assert.match(await page.textContent('#status'), /Run refused: 1 invalid value \(Speed/);
+    await page.click('#status a.field-link');
+    assert.equal(await page.evaluate(() => document.activeElement.closest('.field')?.dataset.path), 'simulation.speed_km_per_h');
+    assert.match(await page.textContent(`${field('simulation.speed_km_per_h')} .error`), /must be between .* \(is -3 km\/h\)/);
     assert.equal(await page.getAttribute('body', 'data-runs'), null);
   });
 });
@@ -110,7 +117,7 @@ test('a shared link round-trips to the same parameters and the same results', as
   await withPage(LAPTOP, '', async (page) => {
     await page.fill(input('simulation.duration_s'), '0.3');
     await page.fill(input('simulation.speed_km_per_h'), '60');
-    await page.fill(input('flats.0.depth_m'), '0.002');
+    await page.fill(input('flats.0.depth_m'), '2'); // mm
     await page.click('details.group:has(#f-irregularity-kind) > summary');
     await page.selectOption(input('irregularity.kind'), 'german-low');
     await page.fill(input('irregularity.seed'), '7');
@@ -125,7 +132,7 @@ test('a shared link round-trips to the same parameters and the same results', as
   await withPage(LAPTOP, url, async (page) => {
     await page.waitForSelector('body[data-runs="1"]', { timeout: 60_000 });
     assert.equal(await page.inputValue(input('simulation.speed_km_per_h')), '60');
-    assert.equal(await page.inputValue(input('flats.0.depth_m')), '0.002');
+    assert.equal(await page.inputValue(input('flats.0.depth_m')), '2');
     assert.equal(await page.inputValue(input('irregularity.kind')), 'german-low');
     assert.equal(await page.$eval('table.channels tbody', (t) => t.innerText), peaks, 'the same results');
   });
@@ -139,7 +146,11 @@ test('a bad link opens the defaults with a notice of what was ignored', async ()
     assert.match(notice, /vehicle\.body_mass_kg=5 \(below 1000\)/);
     assert.equal(await page.inputValue(input('vehicle.body_mass_kg')), '38000');
     assert.equal(await page.inputValue(input('simulation.duration_s')), '0.2', 'what reads is applied');
-    await page.waitForSelector('body[data-runs="1"]', { timeout: 60_000 });
+    // A link that cannot be applied entirely runs nothing (neither its rest nor the defaults).
+    assert.match(notice, /nothing was run/);
+    await page.waitForTimeout(1500);
+    assert.equal(await page.getAttribute('body', 'data-runs'), null);
+    assert.equal(await page.getAttribute('body', 'data-running'), null);
     await screenshot(page, 'laptop-bad-link');
   });
   await withPage(LAPTOP, '#%E0%A4%A', async (page) => {
@@ -149,12 +160,15 @@ test('a bad link opens the defaults with a notice of what was ignored', async ()
 });
 
 test('a link with a measured profile keeps its other values and says the profile did not travel', async () => {
-  // A measured profile never travels in a link: the kind goes back to its default, the rest stays.
+  // A measured profile never travels in a link: the page says so and runs nothing.
   await withPage(LAPTOP, '#v1&irregularity.kind=measured&simulation.speed_km_per_h=120&simulation.duration_s=0.2', async (page) => {
-    assert.match(await page.textContent('#problems'), /irregularity\.measured/);
+    assert.match(await page.textContent('#problems'), /Measured profile \(CSV\)/);
+    assert.match(await page.textContent('#problems'), /nothing was run/);
     assert.equal(await page.inputValue(input('simulation.speed_km_per_h')), '120');
     assert.equal(await page.inputValue(input('simulation.duration_s')), '0.2');
-    assert.equal(await page.inputValue(input('irregularity.kind')), 'none');
+    // The kind stays as the link gave it: the profile must be uploaded to run it.
+    assert.equal(await page.inputValue(input('irregularity.kind')), 'measured');
+    assert.equal(await page.getAttribute('body', 'data-runs'), null);
   });
 });
 
@@ -185,16 +199,31 @@ test('compare keeps A, runs B and shows B/A per channel', async () => {
     await page.fill(input('simulation.duration_s'), '0.3');
     await run(page);
     await page.click('#keep-a');
-    await page.fill(input('flats.0.depth_m'), '0.002');
+    // Editing a parameter marks the results as stale.
+    await page.fill(input('flats.0.depth_m'), '2');
+    await page.waitForSelector('#result-card.stale');
+    assert.match(await page.textContent('#stale-note'), /parameters have changed/);
     await run(page, 2);
+    assert.equal(await page.$('#result-card.stale'), null, 'fresh after the run');
+    // Labelled by what differs; A, B and B/A in the tables.
+    assert.equal(await page.textContent('#compare-labels'), 'A: 1 mm · B: 2 mm');
     const head = await page.$$eval('table.channels thead th', (h) => h.map((x) => x.textContent));
-    assert.deepEqual(head.slice(-2), ['Peak B/A', 'rms B/A']);
+    assert.deepEqual(head, ['Channel', 'Unit', 'Peak |x| A', 'Peak |x| B', 'Peak B/A', 'B at t (s)', 'rms A', 'rms B', 'rms B/A']);
     const row = await tableRow(page, 'contact.w1_left.force');
-    const factor = Number(row.at(-2));
+    const factor = Number(row[4]);
+    assert.ok(Math.abs(Number(row[3]) / Number(row[2]) - factor) < 0.01, `B/A is B over A: ${row.join()}`);
     assert.ok(factor > 1.05, `a deeper flat strikes harder: ${row.join()}`);
     const irr = await tableRow(page, 'body.accel_z');
     assert.ok(Number.isFinite(Number(irr.at(-1))));
-    assert.match(await page.textContent('table.sperling thead'), /B\/A/);
+    assert.match(await page.textContent('table.sperling thead'), /Wz A.*Wz B.*B\/A/s);
+    assert.match(await page.textContent('table.loads thead'), /Load A.*Load B.*B\/A/s);
+    // The overlay opens on a window around the largest impact; the whole run is one click away.
+    await page.locator('#chart-contact').scrollIntoViewIfNeeded();
+    await page.waitForSelector('#chart-contact[data-window]');
+    const w = await page.$eval('#chart-contact', (c) => c.dataset.window.split(',').map(Number));
+    assert.ok(w[1] - w[0] < 0.2, `impact window ${w}`);
+    await page.click('#window-whole');
+    await page.waitForFunction(() => document.querySelector('#chart-contact').dataset.window === '0,0.3');
     await page.locator('[data-chart="contact"]').screenshot({ path: 'screenshots/laptop-compare-contact.png' });
     await screenshot(page, 'laptop-compare', true);
   });
@@ -205,7 +234,8 @@ test('downloads: channels CSV with the documented header, summary JSON, chart SV
     await page.fill(input('simulation.duration_s'), '0.2');
     await run(page);
     const [csv] = await Promise.all([page.waitForEvent('download'), page.click('#download-csv')]);
-    assert.equal(csv.suggestedFilename(), 'channels.csv');
+    // File names carry the scenario, so that a second export does not overwrite the first.
+    assert.equal(csv.suggestedFilename(), 'railvib-80kmh-1mm-fe-even-channels.csv');
     const text = await readFile(await csv.path(), 'utf8');
     const lines = text.trimEnd().split('\n');
     const header = lines[0].split(',');
@@ -221,17 +251,27 @@ test('downloads: channels CSV with the documented header, summary JSON, chart SV
     const [svg] = await Promise.all([page.waitForEvent('download'), page.click('[data-chart="body-z"] button.svg')]);
     assert.match(await readFile(await svg.path(), 'utf8'), /^<svg[\s\S]*<\/svg>\s*$/);
     const [png] = await Promise.all([page.waitForEvent('download'), page.click('[data-chart="body-z"] button.png')]);
-    assert.equal(png.suggestedFilename(), 'railvib-body-z.png');
+    assert.match(png.suggestedFilename(), /^railvib-body-z-80kmh-1mm-fe-even\.png$/);
+    const [units] = await Promise.all([page.waitForEvent('download'), page.click('#download-units')]);
+    const unitLines = (await readFile(await units.path(), 'utf8')).trimEnd().split('\n');
+    assert.ok(unitLines.some((l) => /^contact\.w1_left\.force,N$/.test(l)), unitLines.slice(0, 4).join('|'));
   });
 });
 
 test('the presets load Table 1 on an even and on a rough track', async () => {
   await withPage(LAPTOP, '', async (page) => {
-    await page.selectOption('#preset', 'rough');
+    // The core's presets (params::PRESETS), the paper's model among them.
+    const names = await page.$$eval('#preset option', (o) => o.map((x) => x.value).filter(Boolean));
+    assert.deepEqual(names, ['table1', 'table1-rough', 'paper', 'paper-rough', 'paper-local']);
+    await page.selectOption('#preset', 'table1-rough');
     assert.equal(await page.inputValue(input('irregularity.kind')), 'german-low');
-    await page.selectOption('#preset', 'even');
+    await page.selectOption('#preset', 'table1');
     assert.equal(await page.inputValue(input('irregularity.kind')), 'none');
     assert.equal(await page.inputValue(input('vehicle.body_mass_kg')), '38000');
+    await page.selectOption('#preset', 'paper');
+    assert.equal(await page.inputValue(input('track.rail_model')), 'paper-zone');
+    assert.equal(await page.inputValue(input('flats.0.shape')), 'equivalent-dip');
+    assert.match(await page.textContent('#status'), /^Preset: /);
   });
 });
 
@@ -271,7 +311,7 @@ test('a time step beyond the stability limit is marked at its field with the ste
     const advised = text.match(/use at most (\d\.\d{3}e-5) s/)[1];
     await page.click('#run');
     await page.waitForFunction(() => /^Run refused/.test(document.querySelector('#status').textContent));
-    assert.match(await page.textContent('#status'), /simulation\.time_step_s/);
+    assert.match(await page.textContent('#status'), /\(Time step\)/);
     // The field offers the advised step as a button; it sets the field, and that step runs.
     assert.equal(Number((await page.textContent(`${error} .suggest`)).replace(/^Use /, '')), Number(advised));
     await page.click(`${error} .suggest`);
@@ -290,9 +330,16 @@ test('the form and the run work from the keyboard alone', async () => {
       .filter((e) => !(e.labels?.length || e.getAttribute('aria-label') || e.textContent.trim()))
       .map((e) => e.outerHTML.slice(0, 80)));
     assert.deepEqual(unlabelled, []);
-    // Tab from the top reaches the view buttons, then the first group of the form.
+    // The first Tab reaches the skip link; it leads to the run controls, Run one Tab on.
     await page.keyboard.press('Tab');
-    assert.equal(await page.evaluate(() => document.activeElement.dataset.view), 'run');
+    assert.equal(await page.evaluate(() => document.activeElement.id), 'skip-link');
+    await page.keyboard.press('Enter');
+    await page.keyboard.press('Tab');
+    assert.equal(await page.evaluate(() => document.activeElement.id), 'run');
+    // Distinct names: the view button is not called Run as the button is.
+    const names = await page.$$eval('button', (b) => b.map((x) => x.textContent.trim()));
+    assert.equal(names.filter((n) => n === 'Run simulation').length, 1);
+    assert.ok(!names.includes('Run'));
     // Open the simulation group with Enter on its summary, type a duration, run with Ctrl+Enter.
     await page.focus('details.group:has(#f-simulation-duration_s) > summary');
     const open = await page.$eval('details.group:has(#f-simulation-duration_s)', (d) => d.open);
@@ -304,6 +351,8 @@ test('the form and the run work from the keyboard alone', async () => {
     await page.keyboard.press('Control+Enter');
     await page.waitForSelector('body[data-runs="1"]', { timeout: 60_000 });
     assert.match(await page.textContent('#status'), /^Run complete: 0\.2 s simulated/);
+    // The focus stays on the control that started the run.
+    assert.equal(await page.evaluate(() => document.activeElement.closest('.field')?.dataset.path), 'simulation.duration_s');
     // The focus ring is visible on a focused control.
     const outline = await page.$eval(input('simulation.duration_s'), (e) => { e.focus(); return getComputedStyle(e).outlineStyle; });
     assert.notEqual(outline, 'none');
