@@ -245,3 +245,41 @@ test('phone: 44 px tap targets, the footer links to the docs, the paper and the 
     }
   });
 });
+
+test("the paper's model from the preset list runs with its warnings as a notice on the card", async () => {
+  await withPage(LAPTOP, '', async (page) => {
+    await page.selectOption('#preset', 'paper');
+    await page.waitForFunction(() => /^Preset: /.test(document.querySelector('#status').textContent));
+    await setDuration(page, '0.2');
+    await run(page);
+    // The equivalent-dip flat of 1 mm × 20 mm cannot be cut into a round wheel: the core
+    // accepts it with a warning, and the card shows it beside the figures.
+    await page.waitForSelector('#card-warnings');
+    assert.match(await page.textContent('#card-warnings h3'), /^Warnings? of this run$/);
+    const warnings = await page.$$eval('#card-warnings li', (l) => l.map((x) => x.textContent));
+    assert.ok(warnings.length >= 1 && warnings.every((w) => w.length > 20), warnings.join(' | '));
+    const doc = await Promise.all([page.waitForEvent('download'), page.click('#download-json')])
+      .then(async ([d]) => JSON.parse(await readFile(await d.path(), 'utf8')));
+    assert.deepEqual(warnings, doc.warnings, 'the same warnings as summary.json');
+    assert.match(await page.textContent('#card-title'), /paper-zone|equivalent/);
+    await page.locator('#result-card').screenshot({ path: 'screenshots/laptop-card-warnings.png' });
+  });
+});
+
+test('a link of 20 000 unknown keys names five and counts the rest; 1e300 is not echoed in 300 digits', async () => {
+  const keys = Array.from({ length: 20_000 }, (_, i) => `x${i}=1`).join('&');
+  await withPage(LAPTOP, `#v1&${keys}`, async (page) => {
+    const notice = await page.textContent('#problems');
+    assert.match(notice, /20000 entries ignored: .*; and 19995 more\)/);
+    assert.ok(notice.length < 1500, `notice of ${notice.length} characters`);
+    assert.match(notice, /nothing was run/);
+    await page.fill(input('vehicle.body_mass_kg'), '1e300');
+    await page.waitForSelector(`${field('vehicle.body_mass_kg')}.invalid`);
+    const error = await page.textContent(`${field('vehicle.body_mass_kg')} .error`);
+    assert.match(error, /\(is 1e\+?300 kg\)$/);
+    // A depth typed in mm is told back in mm, without a binary echo (0.022525000000000003).
+    await page.fill(input('flats.0.depth_m'), '22.525');
+    await page.waitForSelector(`${field('flats.0.depth_m')}.invalid`);
+    assert.match(await page.textContent(`${field('flats.0.depth_m')} .error`), /\(is 22\.525 mm\)$/);
+  });
+});
