@@ -416,8 +416,14 @@ export function createResults(container, deps) {
     impact.disabled = !impactWindow();
     // A comparison opens on the largest impact (the whole run is one click away); a single
     // run on the whole record, or on the window shown before where it still fits.
+    // The window around the largest impact of B, widened to hold A's too where A has one.
     const w = impactWindow();
-    if (kept && w) win = { t0: w[0], t1: w[1] };
+    const wa = kept?.info.reading?.impact?.window_s;
+    if (kept && w) {
+      const lo = Math.max(0, wa ? Math.min(w[0], wa[0]) : w[0]);
+      const hi = Math.min(end(), wa ? Math.max(w[1], wa[1]) : w[1]);
+      win = hi > lo ? { t0: lo, t1: hi } : { t0: w[0], t1: w[1] };
+    }
     else if (first || win.t1 > end() || win.t0 >= end() || !kept) win = { t0: 0, t1: end() };
     syncInputs();
     build();

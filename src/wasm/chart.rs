@@ -12,6 +12,7 @@ use crate::palette::{self, Colour};
 use crate::params::{Side, Wheel};
 use plotters::coord::Shift;
 use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
 use plotters_canvas::CanvasBackend;
 use serde::Serialize;
 use wasm_bindgen::prelude::*;
@@ -69,6 +70,48 @@ impl Theme {
     }
     pub(crate) fn font(&self, css_px: f64) -> FontDesc<'static> {
         ("sans-serif", css_px * self.scale).into_font()
+    }
+    /// Draws a chart's title centred at the top of `root` and returns the area below it. A
+    /// title wider than the chart (a long scenario on a phone) is broken after its ` — ` into
+    /// two lines, and its font made smaller (down to 9 CSS px) until each line fits. Widths
+    /// are estimated at 0.55 em per character (a sans-serif's mean advance).
+    pub(crate) fn title<DB: DrawingBackend>(
+        &self,
+        root: &DrawingArea<DB, Shift>,
+        text: &str,
+        css_px: f64,
+    ) -> Result<DrawingArea<DB, Shift>, JsError>
+    where
+        DB::ErrorType: 'static,
+    {
+        let (w, _) = root.dim_in_pixel();
+        let room = w as f64 / self.scale - 16.0;
+        let wide = |t: &str| 0.55 * t.chars().count() as f64;
+        let lines: Vec<&str> = match text.split_once(" — ") {
+            Some((a, b)) if wide(text) * css_px > room => vec![a, b],
+            _ => vec![text],
+        };
+        let longest = lines.iter().map(|l| wide(l)).fold(0.0, f64::max);
+        let size = if longest * css_px > room && longest > 0.0 {
+            (room / longest).max(9.0)
+        } else {
+            css_px
+        };
+        let line_px = (size * 1.3 * self.scale).round() as i32;
+        let top = self.px(8.0) as i32;
+        let style = TextStyle::from(self.font(size))
+            .pos(Pos::new(HPos::Center, VPos::Top))
+            .color(&BLACK);
+        for (k, line) in lines.iter().enumerate() {
+            root.draw(&Text::new(
+                line.to_string(),
+                (w as i32 / 2, top + k as i32 * line_px),
+                style.clone(),
+            ))
+            .map_err(draw_err)?;
+        }
+        let used = top + lines.len() as i32 * line_px;
+        Ok(root.clone().margin(used.max(0) as u32, 0, 0, 0))
     }
     fn stroke(&self, colour: RGBColor) -> ShapeStyle {
         colour.stroke_width(self.px(2.0))

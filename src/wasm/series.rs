@@ -217,8 +217,8 @@ where
     }
     let x_labels = ((w as f64 / theme.scale / 80.0) as usize).clamp(3, 10);
     let (xd, yd) = (decimals(layout.t1 - layout.t0), decimals(ymax - ymin));
-    let mut chart = ChartBuilder::on(&root)
-        .caption(&layout.title, theme.font(14.0))
+    let area = theme.title(&root, &layout.title, 14.0)?;
+    let mut chart = ChartBuilder::on(&area)
         .margin(theme.px(8.0))
         .x_label_area_size(theme.px(36.0))
         .y_label_area_size(theme.px(62.0))

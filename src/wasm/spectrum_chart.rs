@@ -124,8 +124,8 @@ where
     y0 = y0.max(y1 * 1e-8);
     let (y0, y1) = (y0 / 1.5, y1 * 1.5);
     let x_labels = ((root.dim_in_pixel().0 as f64 / theme.scale / 90.0) as usize).clamp(3, 10);
-    let mut chart = ChartBuilder::on(&root)
-        .caption(&layout.title, theme.font(14.0))
+    let area = theme.title(&root, &layout.title, 14.0)?;
+    let mut chart = ChartBuilder::on(&area)
         .margin(theme.px(8.0))
         .x_label_area_size(theme.px(36.0))
         .y_label_area_size(theme.px(62.0))

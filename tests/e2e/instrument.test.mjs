@@ -113,7 +113,11 @@ for (const [size, options] of SIZES) {
         const box = await page.$eval('#table-channels', (t) => ({ scroll: t.parentElement.scrollWidth > t.parentElement.clientWidth, overflowX: getComputedStyle(t.parentElement).overflowX }));
         assert.ok(box.scroll && box.overflowX === 'auto', JSON.stringify(box));
       }
+      // The overlay opens on the largest impacts of A and B together.
+      const win = await page.$eval('#chart-contact', (c) => c.dataset.window.split(',').map(Number));
+      assert.ok(win[1] - win[0] < 0.4 && win[1] - win[0] > 0.1, `window ${win}`);
       await screenshot(page, `${size}-compare`);
+      await page.locator('#result-card').screenshot({ path: `screenshots/${size}-compare-card.png` });
       await setDuration(page, '20');
       await page.click('#run');
       await page.waitForFunction(() => document.querySelector('#progress').value >= 1, null, { timeout: 30_000 });
