@@ -200,7 +200,11 @@ export function createResults(container, deps) {
         }
       }
       const exports = exportButtons(canvas, () => `${chart.id}-${deps.name()}`,
-        (w, h) => seriesSvg(w, h, { ...layoutOf(chart, s.unit), legend: true }, s.series),
+        async (w, h) => {
+          // A chart not drawn yet (out of view) asks for its curves first.
+          if (s.dirty || !s.series.length) Object.assign(s, await seriesOf(chart, s));
+          return seriesSvg(w, h, { ...layoutOf(chart, s.unit), legend: true }, s.series);
+        },
         (text) => onError(`${chart.title}: ${text}`));
       const legend = chart.sperling
         ? el('p', { class: 'legend' }, ...Object.keys(run.info.summary.sperling ?? {}).map((name, k) => el('span', { class: 'pick' },

@@ -32,7 +32,10 @@ export function createSpectrum(container, deps) {
     weightings: weights.checked,
   });
   const exports = exportButtons(canvas, () => `spectrum-${channel.value.replaceAll('.', '-')}-${kind.value}-${deps.name()}`,
-    (w, h) => spectrumSvg(w, h, { ...layout(), legend: true }, series), (t) => deps.onError(`Spectrum: ${t}`));
+    async (w, h) => {
+      if (dirty || !series.length) await draw(true); // not drawn yet (out of view)
+      return spectrumSvg(w, h, { ...layout(), legend: true }, series);
+    }, (t) => deps.onError(`Spectrum: ${t}`));
   const figure = el('figure', { class: 'chart', 'data-chart': 'spectrum', id: 'fig-spectrum', tabindex: '-1' }, plot, info,
     el('div', { class: 'chart-tools' },
       el('div', { class: 'spectrum-controls' },
@@ -58,11 +61,11 @@ export function createSpectrum(container, deps) {
     return r.width > 0 && r.bottom > -300 && r.top < innerHeight + 300;
   };
 
-  async function draw() {
+  async function draw(force = false) {
     const { run, window: w } = deps.results;
     const kept = deps.results.kept !== run ? deps.results.kept : null;
     if (!run) return;
-    if (!visible()) { dirty = true; return; }
+    if (!force && !visible()) { dirty = true; return; }
     dirty = false;
     const mine = ++seq;
     const request = { kind: kind.value, t0: w.t0, t1: w.t1, columns: Math.max(50, Math.round(canvas.clientWidth * (devicePixelRatio || 1))) };
@@ -96,7 +99,7 @@ export function createSpectrum(container, deps) {
   }
   interact(plot, canvas, { mapping: () => mapping, readout, onZoom: () => {}, onReset: () => {} });
 
-  for (const c of [channel, kind, weights]) c.addEventListener('change', draw);
+  for (const c of [channel, kind, weights]) c.addEventListener('change', () => draw());
   if (typeof IntersectionObserver === 'function') {
     new IntersectionObserver((entries) => { if (entries.some((e) => e.isIntersecting) && dirty) draw(); }, { rootMargin: '300px 0px' }).observe(figure);
   }

@@ -79,9 +79,10 @@ export function exportButtons(canvas, name, svg, onError, fallback = [800, 320])
   const pngButton = el('button', { type: 'button', class: 'png', text: 'PNG' });
   const nameOf = () => (typeof name === 'function' ? name() : name);
   const size = () => [canvas.clientWidth || fallback[0], canvas.clientHeight || fallback[1]];
-  svgButton.addEventListener('click', () => {
+  // `svg(w, h)` may return a promise (a chart not drawn yet asks for its curves first).
+  svgButton.addEventListener('click', async () => {
     try {
-      const text = svg(...size());
+      const text = await svg(...size());
       download(new Blob([text], { type: 'image/svg+xml' }), `railvib-${nameOf()}.svg`);
     } catch (err) {
       onError(err.message ?? String(err));
@@ -91,7 +92,7 @@ export function exportButtons(canvas, name, svg, onError, fallback = [800, 320])
     const file = `railvib-${nameOf()}.png`;
     try {
       const [w, h] = size();
-      download(await svgToPng(svg(w, h), w, h), file);
+      download(await svgToPng(await svg(w, h), w, h), file);
     } catch (err) {
       // The canvas as drawn (without the SVG's legend) rather than nothing.
       canvas.toBlob((b) => b && download(b, file), 'image/png');

@@ -138,6 +138,8 @@ for (const [size, options] of SIZES) {
       await page.selectOption('#spectrum-kind', 'amplitude');
       await page.waitForFunction(() => /^Amplitude spectrum/.test(document.querySelector('#spectrum-info').textContent));
       await screenshot(page, `${size}-spectrum`);
+      const [png] = await Promise.all([page.waitForEvent('download'), page.click('#fig-spectrum button.png')]);
+      assert.match(png.suggestedFilename(), /^railvib-spectrum-wheelset1-accel_z-amplitude-80kmh-1mm-fe-even\.png$/);
       const [svg] = await Promise.all([page.waitForEvent('download'), page.click('#fig-spectrum button.svg')]);
       assert.equal(svg.suggestedFilename(), 'railvib-spectrum-wheelset1-accel_z-amplitude-80kmh-1mm-fe-even.svg');
       const text = await readFile(await svg.path(), 'utf8');

@@ -252,6 +252,14 @@ test('downloads: channels CSV with the documented header, summary JSON, chart SV
     assert.match(await readFile(await svg.path(), 'utf8'), /^<svg[\s\S]*<\/svg>\s*$/);
     const [png] = await Promise.all([page.waitForEvent('download'), page.click('[data-chart="body-z"] button.png')]);
     assert.match(png.suggestedFilename(), /^railvib-body-z-80kmh-1mm-fe-even\.png$/);
+    // The PNG is the SVG (with its legend and the scenario in its title) rasterised, not the
+    // canvas as drawn: that fallback would show a problem.
+    const pngBytes = await readFile(await png.path());
+    assert.equal(pngBytes.subarray(1, 4).toString(), 'PNG');
+    assert.equal(await page.$eval('#problems', (p) => p.textContent), '');
+    const svgText = await readFile(await svg.path(), 'utf8');
+    assert.match(svgText, /Car body vertical acceleration — 80 km\/h, 1 mm flat, fe rail, even track/);
+    assert.match(svgText, /body accel z_over_bogie1/, 'the legend names the curves');
     const [units] = await Promise.all([page.waitForEvent('download'), page.click('#download-units')]);
     const unitLines = (await readFile(await units.path(), 'utf8')).trimEnd().split('\n');
     assert.ok(unitLines.some((l) => /^contact\.w1_left\.force,N$/.test(l)), unitLines.slice(0, 4).join('|'));
