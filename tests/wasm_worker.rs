@@ -79,3 +79,67 @@ fn a_sweep_job_row_equals_the_plain_run_at_that_speed() {
 fn bad_sweep_settings_are_named_at_their_keys() {
     wasm_common::bad_sweep_settings_are_named_at_their_keys();
 }
+
+/// A run kept in the worker (`wasm::store`) answers the page from the same samples as the
+/// whole run: the min/max envelope keeps each channel's extreme samples exactly (scaled to
+/// the unit shown, N → kN), a read-out gives the sample at its time, and the CSV has every
+/// sample. Truth: the same run's full channels from `wasm::run` (the engine is deterministic).
+#[wasm_bindgen_test]
+fn a_stored_run_answers_envelopes_and_read_outs_from_its_samples() {
+    use js_sys::{Array, Float64Array, Reflect};
+    use wasm_bindgen::JsCast;
+    let progress = wasm_bindgen::closure::Closure::<dyn FnMut(f64) -> bool>::new(|_| true);
+    let f = progress.as_ref().unchecked_ref();
+    let whole = railvib::wasm::run(wasm_common::short_run_params(), f)
+        .map_err(wasm_common::message)
+        .unwrap();
+    let kept = railvib::wasm::store::run_stored(wasm_common::short_run_params(), f)
+        .map_err(wasm_common::message)
+        .unwrap();
+    let get = |o: &JsValue, k: &str| Reflect::get(o, &JsValue::from_str(k)).unwrap();
+    let names: Array = get(&whole, "names").into();
+    let samples: Array = get(&whole, "samples").into();
+    let time: Float64Array = get(&whole, "time_s").dyn_into().unwrap();
+    let name = "contact.w1_left.force";
+    let i = names
+        .iter()
+        .position(|n| n.as_string().as_deref() == Some(name))
+        .unwrap();
+    let x: Float64Array = samples.get(i as u32).dyn_into().unwrap();
+    let x = x.to_vec();
+    let (lo, hi) = x
+        .iter()
+        .fold((f64::MAX, f64::MIN), |(a, b), v| (a.min(*v), b.max(*v)));
+
+    let asked = Array::of1(&JsValue::from_str(name));
+    let t1 = time.get_index(time.length() - 1);
+    let env = kept
+        .envelope(asked.clone(), 0.0, t1, 20)
+        .map_err(wasm_common::message)
+        .unwrap();
+    let c = env.get(0);
+    assert_eq!(get(&c, "unit").as_string().as_deref(), Some("kN"));
+    let y = get(&c, "y").dyn_into::<Float64Array>().unwrap().to_vec();
+    assert!(y.len() <= 2 * 20 + 2, "{} points for 20 columns", y.len());
+    let (elo, ehi) = y
+        .iter()
+        .fold((f64::MAX, f64::MIN), |(a, b), v| (a.min(*v), b.max(*v)));
+    assert_eq!(
+        (elo, ehi),
+        (lo * 1e-3, hi * 1e-3),
+        "the extremes kept exactly"
+    );
+
+    let k = (x.len() / 3) as u32;
+    let at = kept
+        .values_at(asked, time.get_index(k))
+        .map_err(wasm_common::message)
+        .unwrap();
+    assert_eq!(get(&at, "time_s").as_f64(), Some(time.get_index(k)));
+    let v: Array = get(&at, "values").into();
+    assert_eq!(v.get(0).as_f64(), Some(x[k as usize] * 1e-3));
+
+    let csv = kept.channels_csv().map_err(wasm_common::message).unwrap();
+    assert_eq!(csv.lines().count(), time.length() as usize + 1);
+    assert!(kept.units_csv().contains("\ncontact.w1_left.force,N\n"));
+}

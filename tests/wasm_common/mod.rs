@@ -149,7 +149,7 @@ pub fn the_digest_run_gives_the_native_bits() {
 }
 
 /// Table 1 with a short run on the `local` rail (fast).
-fn short_run_params() -> JsValue {
+pub fn short_run_params() -> JsValue {
     let js = wasm::defaults().map_err(message).unwrap();
     set(&js, "simulation.duration_s", JsValue::from_f64(0.05));
     set(&js, "track.rail_model", JsValue::from_str("local"));
