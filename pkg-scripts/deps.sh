@@ -44,8 +44,8 @@ declare -A EDGES=()
 while IFS= read -r file; do
     from=$(layer_of "$file")
     if [ "$from" = bin ]; then pattern='railvib::[a-z_]+'; else pattern='(\$|\b)crate::[a-z_]+'; fi
-    # Comments (//, //!, ///) do not count.
-    for to in $(sed -E 's#^\s*//.*$##' "$file" | grep -oE "$pattern" | sed -E 's/.*:://' | sort -u); do
+    # Comments (//, //!, ///) do not count, nor a macro's call of itself (`$crate::name!`).
+    for to in $(sed -E 's#^\s*//.*$##' "$file" | grep -oE "$pattern!?" | grep -v '!$' | sed -E 's/.*:://' | sort -u); do
         [ "$to" = "$from" ] && continue
         EDGES["$from $to"]=$((${EDGES["$from $to"]:-0} + 1))
     done
