@@ -289,3 +289,17 @@ test('a link of 20 000 unknown keys names five and counts the rest; 1e300 is not
     assert.match(await page.textContent(`${field('flats.0.depth_m')} .error`), /\(is 22\.525 mm\)$/);
   });
 });
+
+test('a link whose time step conflicts with the output rate keeps its values, says why and runs nothing', async () => {
+  // 5 kHz output needs a step of at most 0.2 ms: 0.5 ms cannot be applied as given.
+  await withPage(LAPTOP, '#v1&simulation.time_step_s=0.0005&simulation.output_rate_hz=5000&simulation.duration_s=0.2', async (page) => {
+    assert.equal(await page.inputValue(input('simulation.time_step_s')), '0.0005', 'not reset to the defaults');
+    await page.waitForSelector('.field.invalid');
+    const problems = await page.textContent('#problems');
+    const status = await page.textContent('#status');
+    assert.match(`${problems} ${status}`, /Time step|Output rate/);
+    await page.waitForTimeout(1000);
+    assert.equal(await page.getAttribute('body', 'data-runs'), null, 'nothing run, neither the link nor the defaults');
+    assert.notEqual(await page.getAttribute('body', 'data-running'), 'true');
+  });
+});
