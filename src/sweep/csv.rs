@@ -29,40 +29,47 @@ pub fn write_rows_csv<W: Write>(
 ) -> io::Result<()> {
     writeln!(out, "{}", csv_header().join(","))?;
     for (row, check) in rows.iter().zip(checks) {
-        let mut cells: Vec<String> = vec![
-            num(row.speed_km_per_h),
-            row.runs().to_string(),
-            row.seeds
-                .iter()
-                .map(|s| s.to_string())
-                .collect::<Vec<_>>()
-                .join(";"),
-            row.wheels.join(";"),
-            row.peak_wheel.clone(),
-            num(row.static_load_n),
-        ];
-        for (mean, max) in metric_values(&row.mean)
-            .into_iter()
-            .zip(metric_values(&row.max))
-        {
-            cells.push(mean.map(num).unwrap_or_default());
-            cells.push(max.map(num).unwrap_or_default());
-        }
-        cells.push(check.within_limits.to_string());
-        cells.push(
-            check
-                .exceedances
-                .iter()
-                .map(|e| e.limit.key())
-                .collect::<Vec<_>>()
-                .join(";"),
-        );
-        writeln!(out, "{}", cells.join(","))?;
+        writeln!(out, "{}", row_cells(row, check).join(","))?;
     }
     Ok(())
 }
 
-fn num(v: f64) -> String {
+/// The cells of one line of `sweep.csv` (the columns of [`csv_header`]): one row with its
+/// check against the limits. Other tables of rows (a map's `map.csv`) put their own columns
+/// around these.
+pub fn row_cells(row: &SpeedRow, check: &RowCheck) -> Vec<String> {
+    let mut cells: Vec<String> = vec![
+        num(row.speed_km_per_h),
+        row.runs().to_string(),
+        row.seeds
+            .iter()
+            .map(|s| s.to_string())
+            .collect::<Vec<_>>()
+            .join(";"),
+        row.wheels.join(";"),
+        row.peak_wheel.clone(),
+        num(row.static_load_n),
+    ];
+    for (mean, max) in metric_values(&row.mean)
+        .into_iter()
+        .zip(metric_values(&row.max))
+    {
+        cells.push(mean.map(num).unwrap_or_default());
+        cells.push(max.map(num).unwrap_or_default());
+    }
+    cells.push(check.within_limits.to_string());
+    cells.push(
+        check
+            .exceedances
+            .iter()
+            .map(|e| e.limit.key())
+            .collect::<Vec<_>>()
+            .join(";"),
+    );
+    cells
+}
+
+pub(crate) fn num(v: f64) -> String {
     format!("{v}")
 }
 

@@ -54,12 +54,65 @@ pub enum SweepError {
         /// The engine's error.
         source: EngineError,
     },
+    /// A varied parameter (`--vary PATH=VALUES`) does not read or does not fit its field.
+    #[error(
+        "vary {path}{}{}: {reason}",
+        label_text(label, unit),
+        value_text(value)
+    )]
+    Vary {
+        /// The dotted path given.
+        path: String,
+        /// The field's label (empty when the path is not a parameter).
+        label: String,
+        /// The field's unit.
+        unit: String,
+        /// The offending value as text (empty when the whole specification is at fault).
+        value: String,
+        /// What is wrong, with the allowed range.
+        reason: String,
+    },
+    /// The parameters of some points of a map are invalid: each point (`path = value`, …)
+    /// with its error.
+    #[error("{}", points_text(.0))]
+    Points(Vec<(String, SweepError)>),
     /// A run result lacks a channel the sweep needs.
     #[error("run result lacks channel `{0}`")]
     MissingChannel(String),
     /// Rows or job results do not fit the sweep.
     #[error("sweep rows: {0}")]
     Rows(String),
+}
+
+fn label_text(label: &str, unit: &str) -> String {
+    match (label.is_empty(), unit.is_empty()) {
+        (true, _) => String::new(),
+        (false, true) => format!(" ({label})"),
+        (false, false) => format!(" ({label}, {unit})"),
+    }
+}
+
+fn value_text(value: &str) -> String {
+    if value.is_empty() {
+        String::new()
+    } else {
+        format!(" = {value}")
+    }
+}
+
+fn points_text(points: &[(String, SweepError)]) -> String {
+    let n = points.len();
+    let mut lines = vec![format!(
+        "the parameters are invalid at {n} point{} of the map:",
+        if n == 1 { "" } else { "s" }
+    )];
+    for (point, e) in points {
+        lines.push(format!(
+            "  at {point}: {}",
+            e.to_string().replace('\n', "\n    ")
+        ));
+    }
+    lines.join("\n")
 }
 
 fn seed_text(seed: Option<u64>) -> String {
@@ -77,6 +130,8 @@ impl SweepError {
                 | SweepError::Limit { .. }
                 | SweepError::LimitText { .. }
                 | SweepError::Params(_)
+                | SweepError::Vary { .. }
+                | SweepError::Points(_)
                 | SweepError::Run {
                     source: EngineError::Invalid(_),
                     ..
