@@ -353,10 +353,10 @@ impl Vary {
                     format!(
                         "flat {i} does not exist: the parameters have {n} flat{} ({}); add it first (e.g. --set flats.{i}.wheelset=2)",
                         if n == 1 { "" } else { "s" },
-                        if n == 0 {
-                            "none".to_string()
-                        } else {
-                            format!("flats.0 … flats.{}", n - 1)
+                        match n {
+                            0 => "none".to_string(),
+                            1 => "flats.0".to_string(),
+                            _ => format!("flats.0 … flats.{}", n - 1),
                         }
                     ),
                 ));
@@ -426,11 +426,8 @@ pub fn derived_size(params: &Params, path: &str, others: &[&str]) -> Option<Deri
         (FlatShape::EquivalentDip, _) => return None,
     };
     Some(DerivedSize {
+        rule: format!("{rule}; {other_path} is set to 0 at every point, as the varied size leads"),
         path: other_path,
-        rule: format!(
-            "{rule}; {} is set to 0 at every point, as the varied size leads",
-            format_args!("flats.{i}.{other}")
-        ),
     })
 }
 

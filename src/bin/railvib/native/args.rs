@@ -88,8 +88,8 @@ pub enum Command {
         form: railvib::analysis::SperlingForm,
     },
     /// Speed sweep: the parameters run at each speed (and seed) on several threads, the
-    /// permissible speed against limits; writes DIR/sweep.json and DIR/sweep.csv
-    /// (docs/SWEEP.md).
+    /// permissible speed against limits; writes DIR/sweep.json and DIR/sweep.csv; with
+    /// `--vary`, a map of sweeps, DIR/map.json and DIR/map.csv (docs/SWEEP.md).
     Sweep {
         #[command(flatten)]
         p: ParamArgs,
@@ -115,6 +115,14 @@ pub enum Command {
         /// Worker threads [default: the machine's cores].
         #[arg(long)]
         jobs: Option<usize>,
+        /// A map: vary one parameter, `PATH=start:stop:step` (both ends included) or
+        /// `PATH=a,b,c`, in the field's own unit (a choice: a list of its options), e.g.
+        /// `flats.0.length_m=0.02:0.12:0.02`; repeat once more for every pair of two. The
+        /// speed sweep runs at every value; writes DIR/map.json and DIR/map.csv instead of
+        /// sweep.json and sweep.csv. A varied flat length (depth) leads: the other size is
+        /// derived from it by the flat's shape (docs/SWEEP.md).
+        #[arg(long, value_name = "PATH=VALUES")]
+        vary: Vec<String>,
     },
     /// Re-run the paper's study (section 3) beside its numbers, with the analytical checks:
     /// writes DIR/study.json and DIR/study.md.

@@ -3,6 +3,7 @@
 mod args;
 mod commands;
 mod failure;
+mod map;
 mod study;
 mod sweep;
 
@@ -59,6 +60,7 @@ pub fn main() -> ExitCode {
             sperling_limit,
             contact_loss_limit_s,
             jobs,
+            vary,
         } => sweep(SweepArgs {
             p: &p,
             speeds: &speeds,
@@ -71,6 +73,7 @@ pub fn main() -> ExitCode {
                 ("contact-loss-limit-s", &contact_loss_limit_s),
             ],
             jobs,
+            vary: &vary,
         }),
     };
     match r {

@@ -21,7 +21,7 @@ impl From<SweepError> for Failure {
 
 /// A limit from the command line, read by the core as the page reads it (a number, or
 /// `off`, `none` or empty for off); absent keeps the default.
-fn limit_arg(
+pub(super) fn limit_arg(
     limits: &mut Limits,
     kind: LimitKind,
     flag: &str,
@@ -45,9 +45,14 @@ pub struct SweepArgs<'a> {
     pub out: &'a Path,
     pub limits: [(&'a str, &'a Option<String>); 4],
     pub jobs: Option<usize>,
+    /// `--vary` texts: empty for a plain sweep, else a map (`super::map`).
+    pub vary: &'a [String],
 }
 
 pub fn sweep(a: SweepArgs) -> Result<(), Failure> {
+    if !a.vary.is_empty() {
+        return super::map::map(a);
+    }
     let params = load_params(a.p)?;
     let grid = SweepGrid::parse(a.speeds, a.seeds)?;
     let mut limits = Limits::default();
