@@ -58,6 +58,36 @@ pub const CURVES: [Colour; 8] = [
     OLIVE,
 ];
 
+/// The sequential scale of the heat maps, low to high: the viridis colour map (van der Walt &
+/// Smith 2015, matplotlib), perceptually uniform and readable with colour-vision deficiency,
+/// sampled at nine stops.
+pub const SEQUENTIAL: [Colour; 9] = [
+    Colour::rgb(0x44, 0x01, 0x54),
+    Colour::rgb(0x47, 0x2d, 0x7b),
+    Colour::rgb(0x3b, 0x52, 0x8b),
+    Colour::rgb(0x2c, 0x72, 0x8e),
+    Colour::rgb(0x21, 0x91, 0x8c),
+    Colour::rgb(0x28, 0xae, 0x80),
+    Colour::rgb(0x5e, 0xc9, 0x62),
+    Colour::rgb(0xad, 0xdc, 0x30),
+    Colour::rgb(0xfd, 0xe7, 0x25),
+];
+
+/// The colour of `t` (0 low, 1 high, clamped) on [`SEQUENTIAL`], linear between its stops.
+pub fn sequential(t: f64) -> Colour {
+    let t = if t.is_finite() {
+        t.clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    let x = t * (SEQUENTIAL.len() - 1) as f64;
+    let k = (x.floor() as usize).min(SEQUENTIAL.len() - 2);
+    let f = x - k as f64;
+    let (a, b) = (SEQUENTIAL[k], SEQUENTIAL[k + 1]);
+    let mix = |p: u8, q: u8| (p as f64 + f * (q as f64 - p as f64)).round() as u8;
+    Colour::rgb(mix(a.r, b.r), mix(a.g, b.g), mix(a.b, b.b))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -73,5 +103,15 @@ mod tests {
                 "#999933"
             ]
         );
+    }
+
+    #[test]
+    fn the_sequential_scale_runs_from_viridis_first_to_last_stop() {
+        // Truth: viridis begins at #440154 and ends at #fde725 (matplotlib's _cm_listed).
+        assert_eq!(sequential(0.0).hex(), "#440154");
+        assert_eq!(sequential(1.0).hex(), "#fde725");
+        assert_eq!(sequential(0.5).hex(), "#21918c");
+        assert_eq!(sequential(f64::NAN), sequential(0.0));
+        assert_eq!(sequential(2.0), sequential(1.0));
     }
 }

@@ -10,12 +10,14 @@
 //! - [`weighting`]: the Wb/Wc/Wd weightings (ISO 8041, EN 12299);
 //! - [`comfort`]: weighted rms, Cc, N_MV and its scale (EN 12299);
 //! - [`stats`]: max |x|, rms, crest factor, peak time, run-to-run ratios;
-//! - [`csv`]: the command line's CSV column reader.
+//! - [`csv`]: the command line's CSV column reader;
+//! - [`contour`]: iso-lines of a quantity on a grid (a map's limit).
 // Transcendental functions from the `libm` crate only (clippy.toml lists std's), so that the
 // engine's numbers are bit-identical natively and in wasm.
 #![warn(clippy::disallowed_methods)]
 
 pub mod comfort;
+pub mod contour;
 pub mod csv;
 pub mod error;
 pub mod spectrum;

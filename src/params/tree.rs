@@ -114,7 +114,7 @@ param_group! {
         /// `fe`: rails as beams in finite elements on discrete supports (impacts travel along
         /// the rail); `local`: an independent stack under each wheelset (the paper's simpler
         /// model); `paper-zone`: the paper's FE zone of three rail elements between stiff
-        /// supports under the flat wheelset, `local` stacks under the others (docs/MODEL.md).
+        /// supports under the flat wheelset, `local` stacks under the others.
         rail_model: RailModel = RailModel::Fe,
             label "Rail model", unit "", range [0.0, 0.0], source "Paper, Figs. 3, 4 and 6";
         /// `paper-zone` only: `bay-steps`, the zone steps one sleeper bay with its wheelset
@@ -177,13 +177,13 @@ param_group! {
         subballast_damping_n_s_per_m: f64 = 40_000.0,
             label "Sub-ballast damping", unit "N·s/m", range [0.0, 1.0e6], source "Table 1 (C0)";
         /// Rail finite elements per sleeper bay (`fe` model). 2 elements (0.3 m) is converged to
-        /// within 3 % of the peak impact force; see docs/MODEL.md.
+        /// within 3 % of the peak impact force: halving the element length changes it by 0.7 %.
         elements_per_bay: u32 = 2,
-            label "Rail elements per sleeper bay", unit "", range [1, 8], source "Convergence study, docs/MODEL.md";
+            label "Rail elements per sleeper bay", unit "", range [1, 8], source "railvib's mesh convergence study (peak contact force within 3 %)";
         /// Length of modelled track ahead of the leading and behind the trailing wheelset (`fe`
         /// model). The track window moves with the car; its ends are this far from the wheels.
         window_margin_m: f64 = 12.0,
-            label "Track window margin", unit "m", range [3.0, 100.0], source "End-effect study, docs/MODEL.md";
+            label "Track window margin", unit "m", range [3.0, 100.0], source "railvib's end-effect study: doubling the margin changes the peak contact force by 0.003 %";
     }
 }
 
@@ -257,7 +257,7 @@ param_group! {
         /// Angle of the flat's centre on the wheel, measured from the contact point at t = 0
         /// in the direction of rolling: the flat first strikes after this angle has rolled.
         angle_deg: f64 = 180.0,
-            label "Angular position", unit "°", range [0.0, 360.0], source "Chosen: first impact after half a revolution";
+            label "Angular position", unit "°", range [0.0, 360.0], source "A set value: the first impact comes after half a revolution";
     }
 }
 
@@ -297,7 +297,7 @@ param_group! {
             label "Kind", unit "", range [0.0, 0.0], source "Paper: even and rough track; ERRI B176; FRA (Hamid & Gross 1981)";
         /// Seed of the random profile: the same seed gives the same track everywhere.
         seed: u64 = 1,
-            label "Random seed", unit "", range [0, 4_294_967_295u64], source "Any";
+            label "Random seed", unit "", range [0, 4_294_967_295u64], source "Any whole number: each seed is one reproducible track";
         /// Shortest wavelength of the random profile; 0 = the usual band of the spectrum
         /// (German 0.5 m, FRA 1.524 m). Otherwise at least 0.1 m.
         min_wavelength_m: f64 = 0.0,
@@ -313,7 +313,7 @@ param_group! {
         /// Length over which the irregularity fades in after x = 0 (a raised cosine), so that
         /// every wheel starts on even rail at static equilibrium; before x = 0 the rails are even.
         ramp_length_m: f64 = 10.0,
-            label "Fade-in length", unit "m", range [1.0, 500.0], source "Chosen: smooth start from static equilibrium";
+            label "Fade-in length", unit "m", range [1.0, 500.0], source "A set value: a smooth start from static equilibrium";
     }
     extra {
         /// The measured profile (kind `measured`), imported from CSV; not a form field.
@@ -332,11 +332,11 @@ param_group! {
         duration_s: f64 = 10.0,
             label "Duration", unit "s", range [0.001, 120.0], source "Paper, Figs. 5–11 (0–10 s)";
         /// Integration time step (explicit Zhai method). The default is converged: halving it
-        /// changes the peak contact force by < 1 % (docs/MODEL.md).
+        /// changes the peak contact force by < 1 %.
         time_step_s: f64 = 2.5e-5,
-            label "Time step", unit "s", range [1.0e-7, 1.0e-3], source "Convergence study, docs/MODEL.md";
+            label "Time step", unit "s", range [1.0e-7, 1.0e-3], source "railvib's time-step convergence study (peak contact force within 1 %)";
         /// Sampling rate of the output channels.
         output_rate_hz: f64 = 5_000.0,
-            label "Output rate", unit "Hz", range [10.0, 100_000.0], source "Chosen to resolve the impact (≥ 5 kHz)";
+            label "Output rate", unit "Hz", range [10.0, 100_000.0], source "A set value that resolves the impact (at least 5 kHz)";
     }
 }

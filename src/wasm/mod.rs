@@ -10,13 +10,16 @@
 //!   would otherwise type again;
 //! - [`run`]: a run with its report, `channelsCsv` and `compareRuns` for its downloads and B/A;
 //! - [`sweep`]: the speed sweep for the page's pool of workers (plan, one job, assemble);
-//!   [`sweep_chart`]: its charts against speed;
+//!   [`sweep_chart`]: its charts against speed; [`map`]: a map of sweeps (the fields it can
+//!   vary, its plan, its assembly), [`map_chart`]: the depot chart and the heat maps;
 //! - [`chart`]: charts drawn with plotters on a `<canvas>` (main thread only: plotters measures
 //!   text through `window.document`, which a worker lacks);
 //! - [`study`]: the paper's study, one case at a time, its report, tables and figures.
 
 pub mod chart;
 mod input;
+pub mod map;
+pub mod map_chart;
 pub mod run;
 pub mod series;
 pub mod study;

@@ -11,14 +11,16 @@
 //! - [`sweep_assemble`]: the answers put back in speed order, decided, and written as the
 //!   command line's `sweep.json` and `sweep.csv`.
 //!
-//! Settings are text as the user types it, `{speeds, seeds, limits: {force_limit_n, ...}}`:
-//! speeds and seeds as for `railvib sweep --speeds/--seeds` (seeds empty: the parameters'
-//! seed), each limit a number or `off` (empty is off too).
+//! Settings are text as the user types it, `{speeds, seeds, limits: {force_limit_n, ...},
+//! vary}`: speeds and seeds as for `railvib sweep --speeds/--seeds` (seeds empty: the
+//! parameters' seed), each limit a number or `off` (empty is off too), `vary` as for
+//! `--vary PATH=VALUES` (empty: a single sweep; a map otherwise, `super::map`).
 
 use super::{hook, to_js, valid_params, with_js_progress};
 use crate::sweep::{
-    assemble, format_limit, parse_seeds, parse_speeds, run_job, sweep_warnings, validate_sweep,
-    Job, LimitKind, Limits, SpeedRow, SweepError, SweepGrid, SweepResult, DEFAULT_SPEEDS, MAX_JOBS,
+    assemble, format_limit, parse_seeds, parse_speeds, parse_vary, run_job, sweep_warnings,
+    validate_sweep, Job, LimitKind, Limits, SpeedRow, SweepError, SweepGrid, SweepResult, Vary,
+    DEFAULT_SPEEDS, MAX_JOBS,
 };
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
@@ -29,7 +31,7 @@ const LINK_PREFIX: &str = "sweep.";
 
 /// One setting of the sweep as the page shows it.
 #[derive(Serialize)]
-struct Field {
+pub(super) struct Field {
     /// Key in the link (`sweep.speeds`).
     key: String,
     /// Name in the settings object (`speeds`, or the field of `Limits`).
@@ -58,30 +60,35 @@ struct Fields {
     speeds: Field,
     seeds: Field,
     limits: Vec<LimitField>,
+    /// The optional varied parameter of a map (`sweep.vary`, `PATH=VALUES`).
+    vary: Field,
     max_jobs: usize,
 }
 
 /// The settings of a sweep as text, as the page's inputs hold them.
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
-struct Settings {
+pub(super) struct Settings {
     speeds: String,
     #[serde(default)]
     seeds: String,
     /// Limit texts by field name of `Limits`; a field left out keeps its default.
     #[serde(default)]
     limits: BTreeMap<String, String>,
+    /// `PATH=VALUES` of a map's varied parameter; empty for a single sweep.
+    #[serde(default)]
+    pub(super) vary: String,
 }
 
 /// A problem of one setting.
 #[derive(Serialize)]
-struct Problem {
+pub(super) struct Problem {
     /// Link key of the setting (`sweep.speeds`).
     key: String,
     /// The text given.
     value: String,
     /// What is wrong (the core's message).
-    message: String,
+    pub(super) message: String,
 }
 
 fn link_key(name: &str) -> String {
@@ -103,7 +110,7 @@ pub fn sweep_fields() -> Result<JsValue, JsError> {
             unit: "km/h",
             default: DEFAULT_SPEEDS.to_string(),
             help: "start:stop:step (both ends included, e.g. 10:160:10), a strictly increasing list (40,60,80) or one speed.".into(),
-            source: "Chosen: 10 to 160 km/h in steps of 10 km/h (docs/SWEEP.md)",
+            source: "A set range: 10 to 160 km/h in steps of 10 km/h, the speeds a passenger car runs at",
         },
         seeds: Field {
             key: link_key("seeds"),
@@ -133,13 +140,25 @@ pub fn sweep_fields() -> Result<JsValue, JsError> {
                 default_value: defaults.get(kind),
             })
             .collect(),
+        vary: Field {
+            key: link_key("vary"),
+            name: "vary",
+            label: "Vary a parameter (a map)",
+            unit: "",
+            default: String::new(),
+            help: "Optional: pick a field of the form and give its values in the field's own unit, start:stop:step (both ends included) or a list (a,b,c; a choice: a list of its options). The speed sweep then runs at every value and the page draws the permissible speed against it (the depot chart) and a map of each quantity over speed and the value. A varied flat length or depth leads: the other size is derived from it by the flat's shape.".into(),
+            source: "railvib sweep --vary PATH=VALUES gives the same map",
+        },
         max_jobs: MAX_JOBS,
     };
     to_js(&fields)
 }
 
-/// The grid and limits of the settings, and every problem found (each at its key).
-fn read_settings(s: &Settings) -> (Option<SweepGrid>, Limits, Vec<Problem>) {
+/// The grid, limits and varied parameter of the settings, and every problem found (each at
+/// its key).
+pub(super) fn read_settings(
+    s: &Settings,
+) -> (Option<SweepGrid>, Limits, Option<Vary>, Vec<Problem>) {
     let mut problems = Vec::new();
     let mut problem = |name: &str, value: &str, message: String| {
         problems.push(Problem {
@@ -181,10 +200,17 @@ fn read_settings(s: &Settings) -> (Option<SweepGrid>, Limits, Vec<Problem>) {
             Err(e) => problem(name, text, e.to_string()),
         }
     }
-    (grid, limits, problems)
+    let vary = if s.vary.trim().is_empty() {
+        None
+    } else {
+        parse_vary(&s.vary)
+            .map_err(|e| problem("vary", &s.vary, e.to_string()))
+            .ok()
+    };
+    (grid, limits, vary, problems)
 }
 
-fn settings(value: JsValue) -> Result<Settings, JsError> {
+pub(super) fn settings(value: JsValue) -> Result<Settings, JsError> {
     serde_wasm_bindgen::from_value(value).map_err(|e| {
         JsError::new(&format!(
             "sweep settings must be {{speeds, seeds, limits: {{..}}}} of text: {e}"
@@ -197,7 +223,7 @@ fn settings(value: JsValue) -> Result<Settings, JsError> {
 #[wasm_bindgen(js_name = sweepCheck)]
 pub fn sweep_check(settings_js: JsValue) -> Result<JsValue, JsError> {
     hook();
-    let (_, _, problems) = read_settings(&settings(settings_js)?);
+    let (_, _, _, problems) = read_settings(&settings(settings_js)?);
     to_js(&problems)
 }
 
@@ -221,7 +247,13 @@ struct Plan {
 #[wasm_bindgen(js_name = sweepPlan)]
 pub fn sweep_plan(params: JsValue, settings_js: JsValue) -> Result<JsValue, JsError> {
     hook();
-    let (grid, limits, problems) = read_settings(&settings(settings_js)?);
+    let s = settings(settings_js)?;
+    if !s.vary.trim().is_empty() {
+        return Err(JsError::new(
+            "these settings vary a parameter: they make a map (mapPlan), not a single sweep",
+        ));
+    }
+    let (grid, limits, _, problems) = read_settings(&s);
     if !problems.is_empty() {
         let list: Vec<String> = problems.iter().map(|p| p.message.clone()).collect();
         return Err(JsError::new(&list.join("; ")));
@@ -239,7 +271,10 @@ pub fn sweep_plan(params: JsValue, settings_js: JsValue) -> Result<JsValue, JsEr
     })
 }
 
-fn from_js<T: for<'de> Deserialize<'de>>(value: JsValue, what: &str) -> Result<T, JsError> {
+pub(super) fn from_js<T: for<'de> Deserialize<'de>>(
+    value: JsValue,
+    what: &str,
+) -> Result<T, JsError> {
     serde_wasm_bindgen::from_value(value).map_err(|e| JsError::new(&format!("{what}: {e}")))
 }
 
