@@ -27,6 +27,7 @@ const FILES = [
   'charts.js',
   'share.js',
   'sweep.js',
+  'map.js',
   'pool.js',
   'validation.js',
   'validation/study.json',

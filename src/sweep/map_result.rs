@@ -160,6 +160,26 @@ pub fn display_unit(path: &str, unit: &str) -> (String, f64) {
     }
 }
 
+/// The label of a varied field on a chart: the form's label without its note on 0
+/// (`Length (0 = from depth)` → `Length`), a flat's with its number (`Flat 1 length`).
+pub fn axis_label(path: &str, label: &str) -> String {
+    let bare = match label.find(" (0 =") {
+        Some(k) => &label[..k],
+        None => label,
+    };
+    match super::vary::flat_index(path) {
+        Some(i) => {
+            let mut chars = bare.chars();
+            let lower = match chars.next() {
+                Some(c) => c.to_lowercase().chain(chars).collect::<String>(),
+                None => String::new(),
+            };
+            format!("Flat {} {lower}", i + 1)
+        }
+        None => bare.to_string(),
+    }
+}
+
 /// The first varied flat size of the grid: (its position in `vary`, the flat, which size).
 fn size_axis(grid: &MapGrid) -> Option<(usize, usize, SizeAxis)> {
     grid.vary.iter().enumerate().find_map(|(k, v)| {
@@ -242,7 +262,7 @@ impl MapResult {
                 let (display_unit, display_scale) = display_unit(&v.path, unit);
                 MapAxis {
                     path: v.path.clone(),
-                    label: spec.as_ref().map_or(String::new(), |s| s.label.to_string()),
+                    label: axis_label(&v.path, spec.as_ref().map_or("", |s| s.label)),
                     unit: unit.into(),
                     kind: spec.as_ref().map_or("number", |s| kind_name(s.kind)).into(),
                     values: v.values.clone(),

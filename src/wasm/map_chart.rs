@@ -223,6 +223,8 @@ enum LegendMark {
     Line,
     Dashed,
     Dot,
+    /// The heat maps' marker of the permissible speed (a white ring round a black dot).
+    Ring,
     Text(u8),
     /// No mark: a note.
     Note,
@@ -252,6 +254,15 @@ where
                 .draw(&PathElement::new(vec![(x, y), (x + icon, y)], *stroke))
                 .map_err(draw_err)?,
             LegendMark::Dashed => {
+                // On a grey ground, so that a white line shows.
+                area.draw(&Rectangle::new(
+                    [
+                        (x - 2, y - line_h / 2 + 2),
+                        (x + icon + 2, y + line_h / 2 - 2),
+                    ],
+                    RGBColor(0x9a, 0x9a, 0x9a).filled(),
+                ))
+                .map_err(draw_err)?;
                 let d = icon / 3;
                 area.draw(&PathElement::new(vec![(x, y), (x + d, y)], *stroke))
                     .map_err(draw_err)?;
@@ -278,6 +289,13 @@ where
                         .pos(Pos::new(HPos::Center, VPos::Center)),
                 ))
                 .map_err(draw_err)?,
+            LegendMark::Ring => {
+                let c = (x + icon / 2, y);
+                area.draw(&Circle::new(c, theme.px(5.0) as i32, BLACK.stroke_width(1)))
+                    .map_err(draw_err)?;
+                area.draw(&Circle::new(c, theme.px(2.0) as i32, BLACK.filled()))
+                    .map_err(draw_err)?;
+            }
             LegendMark::Note => {}
         }
         area.draw(&Text::new(text.clone(), (x + icon + pad, y), style.clone()))
@@ -657,24 +675,29 @@ where
             LegendMark::Line,
         ));
     }
-    let marker = WHITE.stroke_width(1);
     legend.push((
-        "○ railvib's permissible speed at each value".into(),
-        marker,
-        LegendMark::Dot,
+        "railvib's permissible speed at each value".into(),
+        BLACK.stroke_width(1),
+        LegendMark::Ring,
     ));
     let mut thresholds: Vec<(f64, RGBColor, String)> = Vec::new();
     for (k, r) in force_rules.iter().enumerate() {
         let c = [
+            RGBColor(0x00, 0x00, 0x00),
             RGBColor(0xff, 0xff, 0xff),
-            rgb(palette::SKY_BLUE),
-            rgb(palette::ORANGE),
+            rgb(palette::REDDISH_PURPLE),
         ][k % 3];
-        for b in r.bands.iter().filter(|b| b.from > 0.0) {
+        let levels: Vec<_> = r.bands.iter().filter(|b| b.from > 0.0).collect();
+        for b in &levels {
             let v = b.from * h.scale;
             thresholds.push((v, c, format!("{v:.0} kN")));
+            let action = if levels.len() > 1 {
+                format!(": {}", b.action)
+            } else {
+                String::new()
+            };
             legend.push((
-                format!("[{}] {:.1} kN: {} ({})", r.confidence, v, r.label, b.action),
+                format!("[{}] {:.1} kN — {}{action}", r.confidence, v, r.label),
                 c.stroke_width(theme.px(2.0)),
                 LegendMark::Dashed,
             ));
@@ -691,7 +714,7 @@ where
     let (w, hgt) = root.dim_in_pixel();
     let lh = legend_height(theme, legend.len()).min(hgt / 2);
     let (top, legend_area) = root.split_vertically(hgt - lh);
-    let bar_w = theme.px(70.0);
+    let bar_w = theme.px(96.0);
     let (plot, bar) = top.split_horizontally(w.saturating_sub(bar_w));
 
     let xe = edges(&speeds);

@@ -1,10 +1,13 @@
 //! Charts of a speed sweep, drawn with plotters on a canvas (main thread) or as SVG text: each
 //! quantity of the rows against speed, its limit as a horizontal line, the permissible speed
-//! as a vertical one, and the speeds where the limit fails marked. The charts are listed by
-//! [`sweep_charts`]; their data is the `result` of `sweepAssemble`.
+//! as a vertical one, and the speeds where the limit fails marked; the force chart adds the
+//! wheel impact load detectors' thresholds in service (`crate::sweep::rules`, each with its
+//! confidence). The charts are listed by [`sweep_charts`]; their data is the `result` of
+//! `sweepAssemble`.
 
 use super::chart::{curve_colour, decimals, draw_mesh, Surface, Theme};
 use super::{hook, to_js};
+use crate::sweep::rules::force_rules;
 use crate::sweep::{LimitKind, Limits, Metrics, SpeedRow};
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -237,7 +240,12 @@ where
     // left of the plot; the y range leaves room for it above the data.
     let entries = curves.len()
         + usize::from(data.permissible_speed_km_per_h.is_some())
-        + usize::from(limit.is_some());
+        + usize::from(limit.is_some())
+        + if def.limit == Some(LimitKind::WheelRailForce) {
+            force_rules().len()
+        } else {
+            0
+        };
     let (w, h) = root.dim_in_pixel();
     let line_h = theme.px(15.0) as f64;
     let plot_h = (h as f64 - theme.px(120.0) as f64).max(1.0);
@@ -292,6 +300,41 @@ where
             style,
             true,
         ));
+    }
+    // The detectors' thresholds in service, where they fall inside the chart (force only).
+    if def.limit == Some(LimitKind::WheelRailForce) {
+        for (k, rule) in force_rules().iter().enumerate() {
+            let colour = curve_colour(k + 3);
+            let style = colour.stroke_width(theme.px(1.0));
+            let mut shown = Vec::new();
+            for b in rule.bands.iter().filter(|b| b.from > 0.0) {
+                let y = b.from * def.scale;
+                if y >= ymax {
+                    continue;
+                }
+                chart
+                    .draw_series(DashedLineSeries::new(
+                        [(x0, y), (x1, y)],
+                        theme.px(2.0),
+                        theme.px(3.0),
+                        style,
+                    ))
+                    .map_err(draw_err)?;
+                shown.push(format!("{:.1}", y));
+            }
+            if !shown.is_empty() {
+                legend.push((
+                    format!(
+                        "[{}] {} kN: {}",
+                        rule.confidence,
+                        shown.join(" / "),
+                        rule.label
+                    ),
+                    style,
+                    true,
+                ));
+            }
+        }
     }
     let radius = theme.px(3.5) as i32;
     for (label, colour, dashed, points) in &curves {

@@ -19,11 +19,12 @@ const FLAGS = [
   '--disable-quic',
 ];
 
-export function launch() {
+export function launch(options = {}) {
   return chromium.launch({
     executablePath: process.env.CHROMIUM ?? '/usr/bin/chromium',
     args: FLAGS,
     headless: true,
+    ...options,
   });
 }
 
