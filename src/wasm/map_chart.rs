@@ -304,6 +304,42 @@ where
     Ok(())
 }
 
+/// The legend with every entry that is wider than `area` broken at spaces into lines, the
+/// continuation lines without a mark (so that no text is cut at a phone's edge).
+fn wrap_legend<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    theme: Theme,
+    entries: Legend,
+) -> Legend {
+    let (w, _) = area.dim_in_pixel();
+    let room = w.saturating_sub(theme.px(10.0) + theme.px(22.0) + 2 * theme.px(6.0));
+    // 0.6 em a character (a little wider than sans-serif's mean), the same on every backend.
+    let em = theme.font(10.5).get_size();
+    let width = |t: &str| (0.6 * em * t.chars().count() as f64) as u32;
+    let mut out = Legend::new();
+    for (text, stroke, mark) in entries {
+        let mut line = String::new();
+        let mut first = true;
+        for word in text.split(' ') {
+            let longer = if line.is_empty() {
+                word.to_string()
+            } else {
+                format!("{line} {word}")
+            };
+            if !line.is_empty() && width(&longer) > room {
+                let m = if first { mark } else { LegendMark::Note };
+                out.push((std::mem::take(&mut line), stroke, m));
+                first = false;
+                line = format!("  {word}");
+            } else {
+                line = longer;
+            }
+        }
+        out.push((line, stroke, if first { mark } else { LegendMark::Note }));
+    }
+    out
+}
+
 /// The height a legend of `n` entries takes, px.
 fn legend_height(theme: Theme, n: usize) -> u32 {
     theme.px(14.0) * n as u32 + theme.px(12.0)
@@ -391,6 +427,7 @@ where
             LegendMark::Text((k + 1) as u8),
         ));
     }
+    let legend = wrap_legend(&root, theme, legend);
     let (_, h) = root.dim_in_pixel();
     let lh = legend_height(theme, legend.len()).min(h / 2);
     let (plot, legend_area) = root.split_vertically(h - lh);
@@ -558,6 +595,15 @@ where
                         Some(k) => format!("{} binds", binding_name(Some(k))),
                         None => "no limit binds".into(),
                     };
+                    // Near an end of the axis the label runs inwards, so that no edge cuts it.
+                    let at = (mid - x0) / (x1 - x0);
+                    let hpos = if at < 0.2 {
+                        HPos::Left
+                    } else if at > 0.8 {
+                        HPos::Right
+                    } else {
+                        HPos::Center
+                    };
                     chart
                         .draw_series(std::iter::once(Text::new(
                             text,
@@ -565,7 +611,7 @@ where
                             theme
                                 .font(11.0)
                                 .color(&binding_colour(xy[start].2))
-                                .pos(Pos::new(HPos::Center, VPos::Bottom)),
+                                .pos(Pos::new(hpos, VPos::Bottom)),
                         )))
                         .map_err(draw_err)?;
                     start = i;
@@ -711,6 +757,7 @@ where
             LegendMark::Note,
         ));
     }
+    let legend = wrap_legend(&root, theme, legend);
     let (w, hgt) = root.dim_in_pixel();
     let lh = legend_height(theme, legend.len()).min(hgt / 2);
     let (top, legend_area) = root.split_vertically(hgt - lh);

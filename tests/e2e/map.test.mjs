@@ -2,7 +2,7 @@
 // workers (the depot chart, the heat maps, the tables), its map.csv and map.json against the
 // command line's for the same parameters, the link that reproduces it, a refused --vary named
 // at its field, cancel, and the sweep table's verdict in view at 1440 px and on a phone with
-// a visible scroll bar; no help text speaks of files or issues. Every test fails on any
+// a visible scroll bar; the map at phone size; no help text speaks of files or issues. Every test fails on any
 // console error, page error or failed request. Maps are short: the `local` rail, 0.3 s runs.
 //
 // The command line is the native binary: RAILVIB_BIN, else the newer of target/release and
@@ -117,13 +117,23 @@ test('a map from the form: the depot chart, the heat maps, the tables and a link
   });
 });
 
-test("the page's map.csv and map.json equal the command line's", async () => {
+test("the page's map.csv and map.json equal the command line's; the map fits a phone", async () => {
   const dir = mkdtempSync(join(tmpdir(), 'railvib-map-'));
   try {
     let pageCsv;
     let pageJson;
-    await withPage(LAPTOP, LINK, async (page) => {
+    await withPage(PHONE, LINK, async (page) => {
       await waitMaps(page, 1);
+      const overflow = await page.evaluate(() => document.documentElement.scrollWidth - window.innerWidth);
+      assert.ok(overflow <= 0, `the page is ${overflow}px wider than the phone`);
+      for (const id of ['depot', 'heat-force', 'heat-dynamic-factor', 'heat-sperling']) {
+        assert.equal(await page.getAttribute(`#map-chart-${id}`, 'data-drawn'), 'true', id);
+        const box = await page.locator(`#map-chart-${id}`).boundingBox();
+        assert.ok(box.x >= 0 && box.x + box.width <= 390 + 1, `${id} is wider than the phone`);
+        assert.ok(await inkFraction(page, `#map-chart-${id}`) > 0.02, `${id} is nearly blank on a phone`);
+      }
+      await page.locator('[data-chart="map-depot"]').screenshot({ path: 'screenshots/phone-map-depot.png' });
+      await page.locator('[data-chart="map-heat-force"]').screenshot({ path: 'screenshots/phone-map-heat-force.png' });
       pageCsv = await downloadText(page, '#map-download-csv');
       pageJson = JSON.parse(await downloadText(page, '#map-download-json'));
     });
