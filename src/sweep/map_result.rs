@@ -174,7 +174,7 @@ pub fn axis_label(path: &str, label: &str) -> String {
                 Some(c) => c.to_lowercase().chain(chars).collect::<String>(),
                 None => String::new(),
             };
-            format!("Flat {} {lower}", i + 1)
+            format!("Flat {} {lower}", i + 1).trim_end().to_string()
         }
         None => bare.to_string(),
     }
@@ -474,4 +474,21 @@ impl MapResult {
 /// A displayed number without the noise of the scaling (0.06 × 1000 = 60.00000000000001).
 fn tidy_display(v: f64) -> f64 {
     format!("{v:.11e}").parse().unwrap_or(v)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::axis_label;
+
+    #[test]
+    fn axis_labels_drop_the_forms_note_and_name_the_flat() {
+        // The form's label of a flat's length carries a note on 0; a chart's axis names the flat.
+        assert_eq!(
+            axis_label("flats.0.length_m", "Length (0 = from depth)"),
+            "Flat 1 length"
+        );
+        assert_eq!(axis_label("flats.2.depth_m", "Depth"), "Flat 3 depth");
+        assert_eq!(axis_label("vehicle.body_mass_kg", "Body mass"), "Body mass");
+        assert_eq!(axis_label("flats.0.length_m", ""), "Flat 1");
+    }
 }
