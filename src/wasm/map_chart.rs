@@ -587,10 +587,16 @@ where
             for i in 1..=xy.len() {
                 if i == xy.len() || xy[i].2 != xy[start].2 {
                     let mid = (xy[start].0 + xy[i - 1].0) / 2.0;
-                    let v = xy[start..i]
-                        .iter()
-                        .map(|p| level(p.1))
-                        .fold(f64::INFINITY, f64::min);
+                    // Just above the line where the label stands: a lone point's own level,
+                    // else the step line's at the middle of the run.
+                    let v = if i - start == 1 {
+                        level(xy[start].1)
+                    } else {
+                        xy[start..i]
+                            .windows(2)
+                            .find(|w| w[0].0 <= mid && mid <= w[1].0)
+                            .map_or(level(xy[start].1), |w| level(w[0].1).min(level(w[1].1)))
+                    };
                     let text = match xy[start].2 {
                         Some(k) => format!("{} binds", binding_name(Some(k))),
                         None => "no limit binds".into(),
