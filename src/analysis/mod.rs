@@ -13,11 +13,13 @@
 //! - [`csv`]: the command line's CSV column reader;
 //! - [`envelope`]: signals reduced to a chart's pixel columns (min/max envelopes), the
 //!   sample nearest a time.
+//! - [`contour`]: iso-lines of a quantity on a grid (a map's limit).
 // Transcendental functions from the `libm` crate only (clippy.toml lists std's), so that the
 // engine's numbers are bit-identical natively and in wasm.
 #![warn(clippy::disallowed_methods)]
 
 pub mod comfort;
+pub mod contour;
 pub mod csv;
 pub mod envelope;
 pub mod error;

@@ -16,7 +16,8 @@
 //! - [`store`]: a run kept in the worker that computed it, answering envelopes, read-outs,
 //!   spectra and the full CSV (what the page uses);
 //! - [`sweep`]: the speed sweep for the page's pool of workers (plan, one job, assemble);
-//!   [`sweep_chart`]: its charts against speed;
+//!   [`sweep_chart`]: its charts against speed; [`map`]: a map of sweeps (the fields it can
+//!   vary, its plan, its assembly), [`map_chart`]: the depot chart and the heat maps;
 //! - [`chart`]: charts drawn with plotters on a `<canvas>` (main thread only: plotters measures
 //!   text through `window.document`, which a worker lacks); [`series`] time histories,
 //!   [`spectrum_chart`] spectra on log axes with the ride weightings;
@@ -24,6 +25,8 @@
 
 pub mod chart;
 mod input;
+pub mod map;
+pub mod map_chart;
 pub mod run;
 pub mod series;
 pub mod spectrum_chart;
