@@ -11,13 +11,21 @@ use crate::model::flat::resolve;
 use crate::model::irregularity::{
     band_m, check_band, run_end_m, IrregularityError, MIN_WAVELENGTH_M,
 };
+use crate::params::spec::number_text;
 use crate::params::{Flat, IrregularityKind, ParamError, Params, Vehicle, Violation};
+
+pub mod plausibility;
 
 /// The checks of a parameter set.
 pub trait Validate {
     /// Every violated constraint, in order: field ranges, across fields, against the model
     /// (empty when valid).
     fn violations(&self) -> Vec<Violation>;
+
+    /// [`Validate::violations`] of the model alone, for what runs nothing (`modes`,
+    /// `irregularity`): all but the checks against a run (a measured profile covering the
+    /// distance the car runs).
+    fn model_violations(&self) -> Vec<Violation>;
 
     /// `Ok` when [`Validate::violations`] is empty, else all of them.
     fn validate(&self) -> Result<(), ParamError> {
@@ -32,12 +40,22 @@ pub trait Validate {
 
 impl Validate for Params {
     fn violations(&self) -> Vec<Violation> {
-        let mut out = self.field_violations();
-        across_fields(self, &mut out);
-        flat_geometry(&self.flats, &self.vehicle, &mut out);
-        irregularity(self, &mut out);
-        out
+        checks(self, true)
     }
+
+    fn model_violations(&self) -> Vec<Violation> {
+        checks(self, false)
+    }
+}
+
+fn checks(p: &Params, run: bool) -> Vec<Violation> {
+    let mut out = p.field_violations();
+    across_fields(p, &mut out);
+    flat_geometry(&p.flats, &p.vehicle, &mut out);
+    irregularity(p, run, &mut out);
+    plausibility::statics(p, &mut out);
+    plausibility::profile(p, &mut out);
+    out
 }
 
 /// Checks across the fields of the run and the car: the output rate and the number of steps
@@ -52,7 +70,7 @@ fn across_fields(p: &Params, out: &mut Vec<Violation>) {
         out.push(Violation {
             suggestion: None,
             path: "simulation.output_rate_hz".into(),
-            value: format!("{}", sim.output_rate_hz),
+            value: number_text(sim.output_rate_hz),
             constraint: format!("must not exceed 1/time_step = {} Hz", 1.0 / sim.time_step_s),
         });
     }
@@ -63,7 +81,7 @@ fn across_fields(p: &Params, out: &mut Vec<Violation>) {
         out.push(Violation {
             suggestion: None,
             path: "simulation.duration_s".into(),
-            value: format!("{}", sim.duration_s),
+            value: number_text(sim.duration_s),
             constraint: format!(
                 "duration / time_step must not exceed 5e7 steps (time step {} s)",
                 sim.time_step_s
@@ -74,7 +92,7 @@ fn across_fields(p: &Params, out: &mut Vec<Violation>) {
         out.push(Violation {
             suggestion: None,
             path: "vehicle.wheelset_half_distance_m".into(),
-            value: format!("{}", v.wheelset_half_distance_m),
+            value: number_text(v.wheelset_half_distance_m),
             constraint: format!(
                 "must be less than vehicle.bogie_pivot_half_distance_m = {} m (the bogies would overlap)",
                 v.bogie_pivot_half_distance_m
@@ -87,7 +105,7 @@ fn across_fields(p: &Params, out: &mut Vec<Violation>) {
             out.push(Violation {
                 suggestion: None,
                 path: format!("flats.{i}.length_m"),
-                value: format!("{}", f.length_m),
+                value: number_text(f.length_m),
                 constraint: format!(
                     "must be at most a quarter of the wheel circumference ({:.4} m)",
                     0.25 * circumference
@@ -98,7 +116,7 @@ fn across_fields(p: &Params, out: &mut Vec<Violation>) {
             out.push(Violation {
                 suggestion: None,
                 path: format!("flats.{i}.depth_m"),
-                value: format!("{}", f.depth_m),
+                value: number_text(f.depth_m),
                 constraint: format!(
                     "must be less than 5 % of the wheel radius ({} m)",
                     0.05 * v.wheel_radius_m
@@ -124,7 +142,7 @@ fn flat_geometry(flats: &[Flat], vehicle: &Vehicle, out: &mut Vec<Violation>) {
             out.push(Violation {
                 suggestion: None,
                 path: format!("flats.{i}.{}", e.field),
-                value: format!("{}", e.value),
+                value: number_text(e.value),
                 constraint: e.message,
             });
         }
@@ -133,7 +151,7 @@ fn flat_geometry(flats: &[Flat], vehicle: &Vehicle, out: &mut Vec<Violation>) {
 
 /// Consistency of the irregularity parameters with the run; appends violations with paths
 /// `irregularity.<field>`.
-fn irregularity(p: &Params, out: &mut Vec<Violation>) {
+fn irregularity(p: &Params, run: bool, out: &mut Vec<Violation>) {
     let i = &p.irregularity;
     if let Some((lo, hi)) = band_m(p) {
         if let Err(e) = check_band(lo, hi) {
@@ -145,7 +163,7 @@ fn irregularity(p: &Params, out: &mut Vec<Violation>) {
             out.push(Violation {
                 suggestion: None,
                 path: path.into(),
-                value: format!("{value}"),
+                value: number_text(value),
                 constraint: e.to_string(),
             });
         }
@@ -165,7 +183,7 @@ fn irregularity(p: &Params, out: &mut Vec<Violation>) {
             None => Some(IrregularityError::NoMeasured),
             Some(m) => m.validate().err().map(IrregularityError::from).or_else(|| {
                 let (first, last) = (m.x_m[0], m.x_m[m.x_m.len() - 1]);
-                (end.is_finite() && (first > 0.0 || last < end)).then_some(
+                (run && end.is_finite() && (first > 0.0 || last < end)).then_some(
                     IrregularityError::TooShort {
                         first,
                         last,

@@ -39,8 +39,14 @@ fn invalid_parameters_exit_2_list_every_violation_and_write_nothing() {
         .unwrap();
     assert_eq!(out.status.code(), Some(2));
     let err = String::from_utf8_lossy(&out.stderr);
-    assert!(err.contains("vehicle.body_mass_kg = -1"), "{err}");
-    assert!(err.contains("simulation.duration_s = 0"), "{err}");
+    assert!(
+        err.contains("vehicle.body_mass_kg (Car body mass) = -1"),
+        "{err}"
+    );
+    assert!(
+        err.contains("simulation.duration_s (Duration) = 0"),
+        "{err}"
+    );
     assert!(!dir.exists());
     let out = railvib()
         .args(["run", "--out"])

@@ -191,7 +191,13 @@ proptest! {
     fn set_path_applies_a_value_or_names_the_path(path in path(), value in value()) {
         let mut p = Params::default();
         match p.set_path(&path, &value) {
-            Err(e) => prop_assert!(e.to_string().contains(&path), "`{}` not in `{}`", path, e),
+            // The path named, a long one shortened (railvib::params::spec::shown_path).
+            Err(e) => prop_assert!(
+                e.to_string().contains(&railvib::params::spec::shown_path(&path)),
+                "`{}` not in `{}`",
+                path,
+                e
+            ),
             Ok(()) => {
                 // A leaf holds what was given: the JSON value, else the bare string.
                 let leaf = Params::specs().iter().any(|s| s.path == spec_path(&path));

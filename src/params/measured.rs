@@ -51,9 +51,80 @@ pub struct MeasuredProfile {
     pub left_m: Vec<f64>,
     /// Right rail deviation (m).
     pub right_m: Vec<f64>,
+    /// Where the profile was read from (a file name), if known: named in the reference that
+    /// `summary.json` and `sweep.json` keep instead of the data ([`MeasuredProfile::reference`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub source: Option<String>,
+}
+
+/// What `summary.json` and `sweep.json` keep of a measured profile instead of its data (a
+/// profile of millions of rows is not copied into every output): where it came from, its
+/// size, a hash of its numbers and their statistics.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct MeasuredReference {
+    /// The file it was read from, where known.
+    pub source: Option<String>,
+    /// Data rows.
+    pub rows: usize,
+    /// FNV-1a (64 bit) over the little-endian bits of every x, left and right value, row by
+    /// row, as 16 hex digits: the same numbers give the same hash on every platform.
+    pub fnv1a64: String,
+    /// First and last x (m).
+    pub x_first_m: f64,
+    /// Last x (m).
+    pub x_last_m: f64,
+    /// Root mean square of the left rail's deviation over the rows (m).
+    pub left_rms_m: f64,
+    /// Root mean square of the right rail's deviation (m).
+    pub right_rms_m: f64,
+    /// Largest |deviation| of the left rail (m).
+    pub left_max_abs_m: f64,
+    /// Largest |deviation| of the right rail (m).
+    pub right_max_abs_m: f64,
 }
 
 impl MeasuredProfile {
+    /// The reference kept in the outputs instead of the data.
+    pub fn reference(&self) -> MeasuredReference {
+        let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+        let n = self
+            .x_m
+            .len()
+            .min(self.left_m.len())
+            .min(self.right_m.len());
+        for i in 0..n {
+            for v in [self.x_m[i], self.left_m[i], self.right_m[i]] {
+                for b in v.to_bits().to_le_bytes() {
+                    h ^= u64::from(b);
+                    h = h.wrapping_mul(0x0000_0100_0000_01b3);
+                }
+            }
+        }
+        let rms = |v: &[f64]| {
+            if v.is_empty() {
+                0.0
+            } else {
+                (v.iter().map(|x| x * x).sum::<f64>() / v.len() as f64).sqrt()
+            }
+        };
+        MeasuredReference {
+            source: self.source.clone(),
+            rows: n,
+            fnv1a64: format!("{h:016x}"),
+            x_first_m: self.x_m.first().copied().unwrap_or(0.0),
+            x_last_m: self.x_m.last().copied().unwrap_or(0.0),
+            left_rms_m: rms(&self.left_m),
+            right_rms_m: rms(&self.right_m),
+            left_max_abs_m: max_abs(&self.left_m),
+            right_max_abs_m: max_abs(&self.right_m),
+        }
+    }
+
+    /// The largest |deviation| of either rail (m), 0 without data.
+    pub fn max_abs_m(&self) -> f64 {
+        max_abs(&self.left_m).max(max_abs(&self.right_m))
+    }
+
     /// Checks lengths, finiteness and strict increase of x (`row` numbers are 1-based).
     pub fn validate(&self) -> Result<(), MeasuredError> {
         let (n, l, r) = (self.x_m.len(), self.left_m.len(), self.right_m.len());
@@ -94,6 +165,10 @@ impl MeasuredProfile {
     }
 }
 
+fn max_abs(v: &[f64]) -> f64 {
+    v.iter().fold(0.0, |m, x| m.max(x.abs()))
+}
+
 /// Parses CSV text `x_m,left_m,right_m` (an optional header line of exactly those names, blank
 /// lines and `#` comments allowed; any spacing of x, strictly increasing).
 pub fn parse_measured_csv(text: &str) -> Result<MeasuredProfile, MeasuredError> {
@@ -103,6 +178,7 @@ pub fn parse_measured_csv(text: &str) -> Result<MeasuredProfile, MeasuredError> 
         x_m: Vec::new(),
         left_m: Vec::new(),
         right_m: Vec::new(),
+        source: None,
     };
     let mut header_allowed = true;
     for (k, raw) in text.lines().enumerate() {

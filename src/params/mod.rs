@@ -6,6 +6,7 @@
 //! allowed range (the checks across fields and against the model are `crate::validation`'s).
 //! The parameters know no physics: nothing here uses the model.
 
+mod json;
 pub mod measured;
 mod path;
 pub mod presets;
@@ -13,7 +14,8 @@ pub mod spec;
 mod tree;
 mod wheel;
 
-pub use measured::{parse_measured_csv, MeasuredError, MeasuredProfile};
+pub use json::GROUPS;
+pub use measured::{parse_measured_csv, MeasuredError, MeasuredProfile, MeasuredReference};
 pub use presets::{Preset, PRESETS};
 pub use spec::{Kind, ParamSpec, Violation};
 pub use tree::*;
@@ -64,7 +66,7 @@ pub enum ParamError {
     #[error("parameters do not parse: {0}")]
     Parse(String),
     /// A `path=value` override could not be applied.
-    #[error("cannot set {path}: {reason}")]
+    #[error("cannot set {}: {reason}", spec::shown_path(path))]
     Set {
         /// The dotted path given.
         path: String,
@@ -102,11 +104,28 @@ impl Params {
         s
     }
 
-    /// Parses parameters from JSON; fields left out take their defaults.
+    /// Parses parameters from JSON strictly ([`Params::read_json`]); fields left out take
+    /// their defaults. Any problem of the text (syntax, shape, a wrong type, an unknown or
+    /// repeated key) is an error; the ranges are `Validate`'s.
     pub fn from_json(text: &str) -> Result<Params, ParamError> {
-        // A UTF-8 byte-order mark (as some editors and spreadsheets write) is not content.
-        let text = text.strip_prefix('\u{feff}').unwrap_or(text);
-        serde_json::from_str(text).map_err(|e| ParamError::Parse(e.to_string()))
+        let (p, problems) = Params::read_json(text)?;
+        if problems.is_empty() {
+            Ok(p)
+        } else {
+            Err(ParamError::Invalid(problems))
+        }
+    }
+
+    /// The parameters as the outputs (`summary.json`, `sweep.json`) keep them: the tree, with
+    /// a measured profile replaced by its [`MeasuredReference`] (file, rows, hash,
+    /// statistics) instead of its data.
+    pub fn to_output_value(&self) -> serde_json::Value {
+        let mut v = serde_json::to_value(self).expect("parameters always serialize");
+        if let Some(m) = &self.irregularity.measured {
+            v["irregularity"]["measured"] =
+                serde_json::to_value(m.reference()).expect("a reference serializes");
+        }
+        v
     }
 
     /// The parameters as pretty JSON.

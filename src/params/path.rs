@@ -3,13 +3,17 @@
 //! field's spec and checked against its range at once, as the page reads a link), or back to
 //! its default.
 
-use super::spec::{Kind, ParamSpec};
+use super::spec::{shown, Kind, ParamSpec};
 use super::{Flat, ParamError, Params};
 use serde_json::Value;
 
 impl Params {
     /// Sets one field by its dotted path (list items by index, e.g. `flats.0.depth_m`). The
-    /// value is read as JSON where it parses (numbers, quoted strings), else as a bare string.
+    /// value is read as JSON where it parses (numbers, quoted strings), else as a bare string,
+    /// and checked as [`Params::read_json`] checks that place of the tree: a number for a
+    /// number, a whole number its field holds, one of the options, an object of named fields
+    /// for a group or a flat, a list for `flats`. The ranges are checked later, with the rest
+    /// (`Validate`).
     pub fn set_path(&mut self, path: &str, value: &str) -> Result<(), ParamError> {
         let parsed: Value =
             serde_json::from_str(value).unwrap_or_else(|_| Value::String(value.to_string()));
@@ -33,19 +37,23 @@ impl Params {
             let last = k + 1 == parts.len();
             node = match node {
                 Value::Object(map) => {
+                    if *part == "measured" && k == 1 && parts[0] == "irregularity" {
+                        map.entry("measured").or_insert(Value::Null);
+                    }
                     if !map.contains_key(*part) {
                         let known: Vec<&str> = map.keys().map(|s| s.as_str()).collect();
                         return Err(err(format!(
-                            "no field `{part}` here; known fields: {}",
+                            "no field `{}` here; known fields: {}",
+                            shown(part),
                             known.join(", ")
                         )));
                     }
                     map.get_mut(*part).expect("checked above")
                 }
                 Value::Array(items) => {
-                    let idx: usize = part
-                        .parse()
-                        .map_err(|_| err(format!("`{part}` is not a list index")))?;
+                    let idx: usize = part.parse().map_err(|_| {
+                        err(format!("`{}` is not a list index (0, 1, …)", shown(part)))
+                    })?;
                     let len = items.len();
                     if append && idx == len && !last {
                         // Appending a new item: start from the item defaults.
@@ -60,9 +68,26 @@ impl Params {
                         .get_mut(idx)
                         .ok_or_else(|| err(format!("index {idx} out of range (0..{len})")))?
                 }
-                _ => return Err(err(format!("`{part}` is below a leaf value"))),
+                _ => {
+                    return Err(err(format!(
+                        "`{}` is below a field that holds one value",
+                        shown(part)
+                    )))
+                }
             };
         }
+        let value = Params::checked_at(path, value).map_err(|problems| {
+            err(problems
+                .iter()
+                .map(|v| match Params::spec_of(&v.path) {
+                    Some(spec) if v.path == path => {
+                        format!("{} = {}: {}", spec.label, shown(&v.value), v.constraint)
+                    }
+                    _ => v.to_string(),
+                })
+                .collect::<Vec<_>>()
+                .join("; "))
+        })?;
         *node = value;
         *self = serde_json::from_value(tree).map_err(|e| err(e.to_string()))?;
         Ok(())

@@ -47,6 +47,10 @@ pub struct ParamSpec {
     pub help: &'static str,
     /// Where the default comes from.
     pub source: &'static str,
+    /// The largest value the field's type holds (whole numbers: `u32::MAX`, `u64::MAX`),
+    /// so that a reader refuses a number its field cannot hold before its range is checked.
+    #[serde(skip)]
+    pub type_max: Option<f64>,
 }
 
 /// One violated constraint: the field, the value given and what is allowed.
@@ -65,8 +69,17 @@ pub struct Violation {
 }
 
 impl fmt::Display for Violation {
+    /// `path (label) = value: constraint`, the label where the path is a field's, the value
+    /// shortened ([`shown`]).
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "{} = {}: {}", self.path, self.value, self.constraint)
+        write!(f, "{}", shown_path(&self.path))?;
+        if let Some(spec) = crate::params::Params::spec_of(&self.path) {
+            write!(f, " ({})", spec.label)?;
+        }
+        if !self.value.is_empty() {
+            write!(f, " = {}", shown(&self.value))?;
+        }
+        write!(f, ": {}", self.constraint)
     }
 }
 
@@ -74,6 +87,8 @@ impl fmt::Display for Violation {
 pub trait SpecValue: Sized {
     /// Input kind of this type.
     const KIND: Kind;
+    /// The largest value of the type (whole numbers), `None` for the others.
+    const TYPE_MAX: Option<f64> = None;
     /// Allowed values for choice types.
     fn options() -> Vec<&'static str> {
         Vec::new()
@@ -88,13 +103,71 @@ pub trait SpecValue: Sized {
     }
 }
 
-fn range_text(min: f64, max: f64, unit: &str) -> String {
+/// The allowed range of a field, `between 1000 and 200000 kg` (the limits as Rust's `{}`
+/// writes them).
+pub fn range_text(min: f64, max: f64, unit: &str) -> String {
     let u = if unit.is_empty() {
         String::new()
     } else {
         format!(" {unit}")
     };
     format!("must be between {min} and {max}{u}")
+}
+
+/// Longest piece of a given value that a message repeats: a longer one is cut (a 10 MB
+/// string or a 400-digit number is not echoed whole).
+pub const SHOWN_MAX: usize = 40;
+
+/// A number for a message: as Rust's `{}` writes it where that is short (0, and magnitudes
+/// from 1e-5 to below 1e16), else in exponent form (`1e308`, not 309 digits).
+pub fn number_text(x: f64) -> String {
+    let a = x.abs();
+    if x == 0.0 || !x.is_finite() || (1e-5..1e16).contains(&a) {
+        format!("{x}")
+    } else {
+        format!("{x:e}")
+    }
+}
+
+/// A given text for a message: whole up to [`SHOWN_MAX`] characters, else its start and its
+/// length (`7777777777…` (100000 characters)).
+pub fn shown(text: &str) -> String {
+    let n = text.chars().count();
+    if n <= SHOWN_MAX {
+        return text.to_string();
+    }
+    // Runs of one character are cut shorter still, so that no message holds a long run.
+    let head: String = text.chars().take(SHOWN_MAX / 2).collect();
+    let head = collapse_runs(&head);
+    format!("{head}… ({n} characters)")
+}
+
+/// A dotted path for a message: whole where it is a field's or a flat's (some are longer than
+/// [`SHOWN_MAX`]), else as [`shown`] cuts a given text.
+pub fn shown_path(path: &str) -> String {
+    let known = crate::params::Params::spec_of(path).is_some()
+        || path
+            .strip_prefix("flats.")
+            .is_some_and(|i| i.parse::<usize>().is_ok());
+    if known {
+        path.to_string()
+    } else {
+        shown(path)
+    }
+}
+
+/// `text` with every run of one character longer than eight cut to eight.
+fn collapse_runs(text: &str) -> String {
+    let mut out = String::with_capacity(text.len());
+    let (mut last, mut run) = (None, 0);
+    for c in text.chars() {
+        run = if Some(c) == last { run + 1 } else { 1 };
+        last = Some(c);
+        if run <= 8 {
+            out.push(c);
+        }
+    }
+    out
 }
 
 impl SpecValue for f64 {
@@ -117,7 +190,7 @@ impl SpecValue for f64 {
         None
     }
     fn describe(&self) -> String {
-        format!("{self}")
+        number_text(*self)
     }
 }
 
@@ -125,6 +198,7 @@ macro_rules! int_spec {
     ($($t:ty),*) => {$(
         impl SpecValue for $t {
             const KIND: Kind = Kind::Integer;
+            const TYPE_MAX: Option<f64> = Some(<$t>::MAX as f64);
             fn to_json(&self) -> Value {
                 Value::from(*self)
             }
@@ -257,6 +331,7 @@ macro_rules! param_group {
                         options: <$ty as SpecValue>::options(),
                         help: concat!($($doc, " ",)*).trim_ascii(),
                         source: $source,
+                        type_max: <$ty as SpecValue>::TYPE_MAX,
                     },
                 )*]
             }

@@ -53,7 +53,7 @@ impl RunReport {
             "contact_loss": loss,
             "sperling": self.sperling.iter().map(|s| (s.channel.clone(), sperling_value(s))).collect::<Map<_, _>>(),
             "comfort": self.comfort.iter().map(|c| (c.channel.clone(), comfort_value(c))).collect::<Map<_, _>>(),
-            "params": serde_json::to_value(&self.params).expect("parameters serialize"),
+            "params": self.params.to_output_value(),
             "warnings": self.warnings,
         });
         if let Some(t) = self.run_time_s {

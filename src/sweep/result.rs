@@ -73,6 +73,8 @@ impl SweepResult {
     /// `serde_json`'s map (sorted). The browser's worker pool writes the same document.
     pub fn to_json_document(&self, run_time_s: f64, threads: usize) -> String {
         let mut json = serde_json::to_value(self).expect("a sweep result serializes");
+        // A measured profile by reference, not copied whole.
+        json["params"] = self.params.to_output_value();
         json["run_time_s"] = serde_json::json!(run_time_s);
         json["threads"] = serde_json::json!(threads);
         serde_json::to_string_pretty(&json).expect("a sweep result serializes")

@@ -63,7 +63,7 @@ pub enum Command {
         #[command(flatten)]
         p: ParamArgs,
         /// Length of track to write, from x = 0 (m).
-        #[arg(long)]
+        #[arg(long, allow_negative_numbers = true)]
         length_m: f64,
         /// Output CSV file.
         #[arg(long)]
@@ -81,7 +81,7 @@ pub enum Command {
         #[arg(long, default_value = "vertical")]
         direction: railvib::analysis::Direction,
         /// Window length (s).
-        #[arg(long, default_value_t = 5.0)]
+        #[arg(long, default_value_t = 5.0, allow_negative_numbers = true)]
         window_s: f64,
         /// `amplitude` (the paper's Fourier-amplitude form) or `filter` (weighting filter B(f)).
         #[arg(long, default_value = "amplitude")]
@@ -94,23 +94,23 @@ pub enum Command {
         #[command(flatten)]
         p: ParamArgs,
         /// Speeds (km/h): `start:stop:step` (both ends included), a list `40,60,80`, or one.
-        #[arg(long, default_value = railvib::sweep::DEFAULT_SPEEDS)]
+        #[arg(long, default_value = railvib::sweep::DEFAULT_SPEEDS, allow_hyphen_values = true)]
         speeds: String,
         /// Irregularity seeds (`irregularity.seed`), each speed is run once per seed and the
         /// mean and maximum reported: a list `1,2,3` or a range `1:10`. Default: the seed of
         /// the parameters.
-        #[arg(long)]
+        #[arg(long, allow_hyphen_values = true)]
         seeds: Option<String>,
         /// Output directory (created if missing).
         #[arg(long)]
         out: PathBuf,
-        #[arg(long, value_name = "N|off", help = limit_help(LimitKind::WheelRailForce))]
+        #[arg(long, allow_hyphen_values = true, value_name = "N|off", help = limit_help(LimitKind::WheelRailForce))]
         force_limit_n: Option<String>,
-        #[arg(long, value_name = "X|off", help = limit_help(LimitKind::DynamicFactor))]
+        #[arg(long, allow_hyphen_values = true, value_name = "X|off", help = limit_help(LimitKind::DynamicFactor))]
         dynamic_factor_limit: Option<String>,
-        #[arg(long, value_name = "WZ|off", help = limit_help(LimitKind::Sperling))]
+        #[arg(long, allow_hyphen_values = true, value_name = "WZ|off", help = limit_help(LimitKind::Sperling))]
         sperling_limit: Option<String>,
-        #[arg(long, value_name = "S|off", help = limit_help(LimitKind::ContactLossTime))]
+        #[arg(long, allow_hyphen_values = true, value_name = "S|off", help = limit_help(LimitKind::ContactLossTime))]
         contact_loss_limit_s: Option<String>,
         /// Worker threads [default: the machine's cores].
         #[arg(long)]
@@ -123,7 +123,7 @@ pub enum Command {
         #[arg(long)]
         out: PathBuf,
         /// Simulated time of every case (s); the paper's runs are 10 s.
-        #[arg(long, default_value_t = 10.0)]
+        #[arg(long, default_value_t = 10.0, allow_negative_numbers = true)]
         duration_s: f64,
         /// Cases run at once (threads).
         #[arg(long, default_value_t = 2)]

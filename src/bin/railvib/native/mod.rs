@@ -1,8 +1,17 @@
-//! The native command line: arguments, commands, failures.
+//! The native command line: arguments, commands, failures, input and output.
+
+/// A line on standard error; a closed or full standard error is not a reason to fail.
+macro_rules! say {
+    ($($t:tt)*) => {{
+        use std::io::Write as _;
+        let _ = writeln!(std::io::stderr(), $($t)*);
+    }};
+}
 
 mod args;
 mod commands;
 mod failure;
+mod io;
 mod study;
 mod sweep;
 
@@ -19,21 +28,14 @@ pub fn main() -> ExitCode {
     let cli = Cli::parse();
     let r = match cli.command {
         Command::Defaults { preset } => match preset {
-            None => {
-                println!("{}", Params::default().to_json_pretty());
-                Ok(())
-            }
+            None => io::print_stdout(&Params::default().to_json_pretty()),
             Some(name) => Params::preset(&name)
-                .map(|p| println!("{}", p.to_json_pretty()))
-                .map_err(Failure::from),
+                .map_err(Failure::from)
+                .and_then(|p| io::print_stdout(&p.to_json_pretty())),
         },
-        Command::Specs => {
-            println!(
-                "{}",
-                serde_json::to_string_pretty(&Params::specs()).expect("specs serialize")
-            );
-            Ok(())
-        }
+        Command::Specs => io::print_stdout(
+            &serde_json::to_string_pretty(&Params::specs()).expect("specs serialize"),
+        ),
         Command::Run { p, out } => run(&p, &out),
         Command::Modes { p, rigid_track } => modes(&p, rigid_track),
         Command::Study {
@@ -76,7 +78,9 @@ pub fn main() -> ExitCode {
     match r {
         Ok(()) => ExitCode::SUCCESS,
         Err(f) => {
-            eprintln!("railvib: {}", f.message);
+            if !f.message.is_empty() {
+                say!("railvib: {}", f.message);
+            }
             ExitCode::from(f.code)
         }
     }

@@ -1,11 +1,11 @@
 //! `railvib sweep`: the permissible speed with a wheel flat (docs/SWEEP.md).
 
 use super::args::ParamArgs;
-use super::failure::{io_fail, load_params, print_warnings, write_file, Failure};
+use super::failure::{load_params, print_warnings, Failure, Use};
+use super::io::OutDir;
 use railvib::sweep::{
     run_sweep, sweep_warnings, validate_sweep, LimitKind, Limits, SweepError, SweepEvent, SweepGrid,
 };
-use std::fs;
 use std::path::Path;
 use std::sync::atomic::{AtomicI64, Ordering};
 use std::time::Instant;
@@ -48,7 +48,7 @@ pub struct SweepArgs<'a> {
 }
 
 pub fn sweep(a: SweepArgs) -> Result<(), Failure> {
-    let params = load_params(a.p)?;
+    let params = load_params(a.p, Use::Run)?;
     let grid = SweepGrid::parse(a.speeds, a.seeds)?;
     let mut limits = Limits::default();
     for ((flag, text), kind) in a.limits.iter().zip(LimitKind::ALL) {
@@ -56,11 +56,12 @@ pub fn sweep(a: SweepArgs) -> Result<(), Failure> {
     }
     // Everything is checked before anything runs or is written.
     validate_sweep(&params, &grid, &limits)?;
+    let mut outputs = OutDir::prepare(a.out, &["sweep.json", "sweep.csv"])?;
     print_warnings(&sweep_warnings(&params, &grid));
     let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
     let threads = a.jobs.unwrap_or(cores).max(1);
     let njobs = grid.jobs().len();
-    eprintln!(
+    say!(
         "railvib: sweep of {} speed(s) × {} seed(s) = {njobs} run(s) on {} thread(s)",
         grid.speeds_km_per_h.len(),
         grid.seeds.len().max(1),
@@ -72,7 +73,7 @@ pub fn sweep(a: SweepArgs) -> Result<(), Failure> {
         SweepEvent::Progress { fraction, .. } => {
             let pct = (fraction * 100.0) as i64 / 10 * 10;
             if last.fetch_max(pct, Ordering::Relaxed) < pct {
-                eprintln!(
+                say!(
                     "railvib: {pct:3} % of the sweep ({:.1} s elapsed)",
                     start.elapsed().as_secs_f64()
                 );
@@ -90,7 +91,7 @@ pub fn sweep(a: SweepArgs) -> Result<(), Failure> {
                 .max
                 .body_sperling_z
                 .map_or("n/a".to_string(), |w| format!("{w:.2}"));
-            eprintln!(
+            say!(
             "railvib: [{done}/{total}] {} km/h{seed}: peak force {:.1} kN on {}, dynamic factor {:.2}, body Sperling {wz} ({seconds:.1} s)",
             job.speed_km_per_h,
             row.max.peak_force_n / 1e3,
@@ -101,16 +102,16 @@ pub fn sweep(a: SweepArgs) -> Result<(), Failure> {
     };
     let result = run_sweep(&params, &grid, &limits, threads, &on_event)?;
     let run_time = start.elapsed().as_secs_f64();
-    fs::create_dir_all(a.out).map_err(|e| io_fail("create", a.out, e))?;
     let json_path = a.out.join("sweep.json");
-    write_file(
-        &json_path,
+    outputs.write_text(
+        "sweep.json",
         &result.to_json_document(run_time, threads.min(njobs)),
     )?;
     let csv_path = a.out.join("sweep.csv");
-    write_file(&csv_path, &result.to_csv())?;
-    eprintln!("railvib: {}", result.decision.verdict);
-    eprintln!(
+    outputs.write_text("sweep.csv", &result.to_csv())?;
+    outputs.commit()?;
+    say!("railvib: {}", result.decision.verdict);
+    say!(
         "railvib: {njobs} run(s) in {run_time:.2} s; wrote {} and {}",
         json_path.display(),
         csv_path.display()
