@@ -27,6 +27,16 @@ pub trait Validate {
     /// distance the car runs).
     fn model_violations(&self) -> Vec<Violation>;
 
+    /// `Ok` when [`Validate::model_violations`] is empty, else all of them.
+    fn validate_model(&self) -> Result<(), ParamError> {
+        let v = self.model_violations();
+        if v.is_empty() {
+            Ok(())
+        } else {
+            Err(ParamError::Invalid(v))
+        }
+    }
+
     /// `Ok` when [`Validate::violations`] is empty, else all of them.
     fn validate(&self) -> Result<(), ParamError> {
         let v = self.violations();
@@ -51,7 +61,38 @@ impl Validate for Params {
 fn checks(p: &Params, run: bool) -> Vec<Violation> {
     let mut out = p.field_violations();
     across_fields(p, &mut out);
-    flat_geometry(&p.flats, &p.vehicle, &mut out);
+    // A flat with a field out of its own range is reported there; the checks of its
+    // geometry would only repeat it with the out-of-range number.
+    let in_range: Vec<Flat> = p
+        .flats
+        .iter()
+        .enumerate()
+        .filter(|(i, _)| {
+            let prefix = format!("flats.{i}.");
+            !out.iter().any(|v| v.path.starts_with(&prefix))
+        })
+        .map(|(_, f)| f.clone())
+        .collect();
+    let index: Vec<usize> = (0..p.flats.len())
+        .filter(|i| {
+            let prefix = format!("flats.{i}.");
+            !out.iter().any(|v| v.path.starts_with(&prefix))
+        })
+        .collect();
+    let mut flats_out = Vec::new();
+    flat_checks(&in_range, &p.vehicle, &mut flats_out);
+    flat_geometry(&in_range, &p.vehicle, &mut flats_out);
+    // Back to the flats' own indices.
+    for mut v in flats_out {
+        if let Some(rest) = v.path.strip_prefix("flats.") {
+            if let Some((i, field)) = rest.split_once('.') {
+                if let Ok(k) = i.parse::<usize>() {
+                    v.path = format!("flats.{}.{field}", index[k]);
+                }
+            }
+        }
+        out.push(v);
+    }
     irregularity(p, run, &mut out);
     plausibility::statics(p, &mut out);
     plausibility::profile(p, &mut out);
@@ -99,7 +140,11 @@ fn across_fields(p: &Params, out: &mut Vec<Violation>) {
             ),
         });
     }
-    for (i, f) in p.flats.iter().enumerate() {
+}
+
+/// Each flat's size against the wheel (a quarter of the circumference, 5 % of the radius).
+fn flat_checks(flats: &[Flat], v: &Vehicle, out: &mut Vec<Violation>) {
+    for (i, f) in flats.iter().enumerate() {
         let circumference = 2.0 * std::f64::consts::PI * v.wheel_radius_m;
         if f.length_m > 0.25 * circumference {
             out.push(Violation {
@@ -118,7 +163,7 @@ fn across_fields(p: &Params, out: &mut Vec<Violation>) {
                 path: format!("flats.{i}.depth_m"),
                 value: number_text(f.depth_m),
                 constraint: format!(
-                    "must be less than 5 % of the wheel radius ({} m)",
+                    "must be less than 5 % of the wheel radius ({:.4} m)",
                     0.05 * v.wheel_radius_m
                 ),
             });

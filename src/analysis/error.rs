@@ -23,7 +23,7 @@ pub enum AnalysisError {
         values: usize,
     },
     /// A NaN or infinite number in the input.
-    #[error("non-finite {what} at sample {index}: {value}")]
+    #[error("non-finite {what} at sample {index}: {}", num(*.value))]
     NonFinite {
         /// Which input holds it (`time`, `values`, a parameter name).
         what: &'static str,
@@ -34,8 +34,10 @@ pub enum AnalysisError {
     },
     /// Time does not increase by a constant step.
     #[error(
-        "non-uniform time at sample {index}: step {step_s} s differs from the mean step \
-         {mean_step_s} s by more than {}%",
+        "non-uniform time at sample {index}: step {} s differs from the mean step {} s by more \
+         than {}%",
+        num(*.step_s),
+        num(*.mean_step_s),
         TIME_STEP_TOLERANCE * 100.0
     )]
     NonUniformTime {
@@ -46,10 +48,39 @@ pub enum AnalysisError {
         /// The mean step over the record, s.
         mean_step_s: f64,
     },
+    /// The time column does not increase (a reversed or unordered record).
+    #[error(
+        "the time column does not increase at sample {index}: {} s follows {} s (time must \
+         increase by a constant step; is the record reversed or out of order?)",
+        num(*.time_s),
+        num(*.previous_s)
+    )]
+    TimeNotIncreasing {
+        /// Zero-based index of the sample whose time is not above the one before.
+        index: usize,
+        /// Its time, s.
+        time_s: f64,
+        /// The time before it, s.
+        previous_s: f64,
+    },
+    /// Every sample has the same time.
+    #[error(
+        "the time column is constant ({} s in all {samples} samples): time must increase by a \
+         constant step",
+        num(*.time_s)
+    )]
+    TimeConstant {
+        /// The one time, s.
+        time_s: f64,
+        /// Samples.
+        samples: usize,
+    },
     /// The signal is shorter than one analysis window.
     #[error(
-        "signal too short: {samples} samples ({duration_s} s) but one window needs \
-         {window_samples} samples ({window_s} s)"
+        "signal too short: {samples} samples ({} s) but one window needs {window_samples} \
+         samples ({} s)",
+        num(*.duration_s),
+        num(*.window_s)
     )]
     TooShort {
         /// Samples available.
@@ -63,8 +94,11 @@ pub enum AnalysisError {
     },
     /// The Nyquist frequency is below the top of the analysis band.
     #[error(
-        "sampling too slow: fs = {fs_hz} Hz gives a Nyquist frequency of {nyquist_hz} Hz, \
-         below the band top {band_top_hz} Hz"
+        "sampling too slow: fs = {} Hz gives a Nyquist frequency of {} Hz, below the band top \
+         {} Hz",
+        num(*.fs_hz),
+        num(*.nyquist_hz),
+        num(*.band_top_hz)
     )]
     SamplingTooSlow {
         /// Sampling frequency, Hz.
@@ -76,7 +110,10 @@ pub enum AnalysisError {
     },
     /// No spectral line falls inside the band.
     #[error(
-        "no spectral line in the band {low_hz}–{high_hz} Hz at a resolution of {resolution_hz} Hz"
+        "no spectral line in the band {}–{} Hz at a resolution of {} Hz",
+        num(*.low_hz),
+        num(*.high_hz),
+        num(*.resolution_hz)
     )]
     NoLinesInBand {
         /// Lower band edge, Hz.
@@ -87,7 +124,7 @@ pub enum AnalysisError {
         resolution_hz: f64,
     },
     /// An option outside its allowed range.
-    #[error("invalid parameter {name} = {value}: must be {constraint}")]
+    #[error("invalid parameter {name} = {}: must be {constraint}", num(*.value))]
     InvalidParameter {
         /// Parameter name.
         name: &'static str,
@@ -151,6 +188,17 @@ impl From<realfft::FftError> for AnalysisError {
     }
 }
 
+/// A number for a message: as `{}` writes it where that is short, in exponent form beyond
+/// (`1e308`, not 309 digits).
+fn num(x: f64) -> String {
+    let a = x.abs();
+    if x == 0.0 || !x.is_finite() || (1e-5..1e16).contains(&a) {
+        format!("{x}")
+    } else {
+        format!("{x:e}")
+    }
+}
+
 /// Checks that every value is finite and that there is at least one.
 pub fn check_values(what: &'static str, values: &[f64]) -> Result<(), AnalysisError> {
     if values.is_empty() {
@@ -205,6 +253,19 @@ pub fn check_signal(time_s: &[f64], values: &[f64]) -> Result<f64, AnalysisError
             duration_s: 0.0,
             window_samples: 2,
             window_s: 0.0,
+        });
+    }
+    if time_s.iter().all(|t| *t == time_s[0]) {
+        return Err(AnalysisError::TimeConstant {
+            time_s: time_s[0],
+            samples: n,
+        });
+    }
+    if let Some(i) = time_s.windows(2).position(|w| w[1] <= w[0]) {
+        return Err(AnalysisError::TimeNotIncreasing {
+            index: i + 1,
+            time_s: time_s[i + 1],
+            previous_s: time_s[i],
         });
     }
     let mean_step_s = (time_s[n - 1] - time_s[0]) / (n - 1) as f64;
@@ -288,10 +349,22 @@ mod tests {
             Err(AnalysisError::NonUniformTime { index, .. }) => assert_eq!(index, 2),
             other => panic!("{other:?}"),
         }
+        // A reversed column is described as such, a constant one too.
         assert!(matches!(
             check_signal(&[0.3, 0.2, 0.1], &[0.0; 3]),
-            Err(AnalysisError::NonUniformTime { .. })
+            Err(AnalysisError::TimeNotIncreasing { index: 1, .. })
         ));
+        let e = check_signal(&[0.0, 0.1, 0.1, 0.2], &[0.0; 4]).unwrap_err();
+        assert!(
+            e.to_string().contains("does not increase at sample 2"),
+            "{e}"
+        );
+        let e = check_signal(&[0.5; 4], &[0.0; 4]).unwrap_err();
+        assert!(
+            matches!(e, AnalysisError::TimeConstant { samples: 4, .. }),
+            "{e}"
+        );
+        assert!(e.to_string().contains("constant"));
         assert!(matches!(
             check_signal(&[0.0, 0.1], &[0.0; 3]),
             Err(AnalysisError::LengthMismatch { time: 2, values: 3 })

@@ -19,6 +19,19 @@ pub const NWHEELS: usize = 8;
 /// Standard gravity (m/s²).
 pub const GRAVITY: f64 = 9.81;
 
+/// The static deflection (m) of the primary and secondary suspension of the symmetric linear
+/// car, (primary, secondary): each of the 8 primary springs carries an eighth of the body and
+/// the two bogies, (M_body + 2·M_bogie)·g/(8·K_p), each of the 4 secondary springs a quarter of
+/// the body, M_body·g/(4·K_s). Exactly what the static equilibrium gives (docs/MODEL.md §5).
+pub fn static_suspension_deflection_m(p: &Params) -> (f64, f64) {
+    let v = &p.vehicle;
+    let s = &p.suspension;
+    let primary =
+        (v.body_mass_kg + 2.0 * v.bogie_mass_kg) * GRAVITY / (8.0 * s.primary_stiffness_n_per_m);
+    let secondary = v.body_mass_kg * GRAVITY / (4.0 * s.secondary_stiffness_n_per_m);
+    (primary, secondary)
+}
+
 /// A 17×17 vehicle matrix.
 pub type VMatrix = SMatrix<f64, NV, NV>;
 /// A 17-vector of vehicle coordinates.

@@ -219,9 +219,34 @@ fn path_text(parts: &[String]) -> String {
     shown(&parts.join("."))
 }
 
-/// Parses the text into a [`Node`]; a syntax error names where it stands in the tree, the
-/// line and column, and for a number beyond the range of a double (`1e400`) the field's range.
-fn parse(text: &str) -> Result<Node, ParamError> {
+/// A syntax error of one pass: the error and the path of containers (and key) down to it.
+struct Syntax {
+    error: serde_json::Error,
+    parts: Vec<String>,
+}
+
+fn parse_once(text: &str) -> Result<Node, Syntax> {
+    let path = RefCell::new(Vec::new());
+    let mut de = serde_json::Deserializer::from_str(text);
+    let node = NodeSeed(&path)
+        .deserialize(&mut de)
+        .and_then(|n| de.end().map(|()| n));
+    node.map_err(|error| Syntax {
+        error,
+        parts: path.into_inner(),
+    })
+}
+
+/// Most bare values replaced in one text before its syntax errors are given up on.
+const MAX_RECOVERED: usize = 64;
+
+/// Parses the text into a [`Node`]. A value that is not JSON (a bare `NaN`, `inf`, `0x10`, a
+/// word, a number beyond the range of a double such as `1e400`) standing as the value of a
+/// key is recorded as a violation at that key's path and read as `null`, and the text parsed
+/// again, so that every such value and every other problem of the file is reported at once;
+/// any other syntax error (a truncated file, a missing brace) names where it stands in the
+/// tree, its line and column.
+fn parse(text: &str) -> Result<(Node, Vec<Violation>), ParamError> {
     if text.trim().is_empty() {
         return Err(ParamError::Parse(
             "the file is empty (end of input before any value); parameters are a JSON object \
@@ -230,42 +255,113 @@ fn parse(text: &str) -> Result<Node, ParamError> {
                 .into(),
         ));
     }
-    let path = RefCell::new(Vec::new());
-    let mut de = serde_json::Deserializer::from_str(text);
-    let node = NodeSeed(&path)
-        .deserialize(&mut de)
-        .and_then(|n| de.end().map(|()| n));
-    node.map_err(|e| {
-        let parts = path.into_inner();
-        let at = if parts.is_empty() {
-            String::new()
-        } else {
-            let p = parts.join(".");
-            let label = Params::spec_of(&p)
-                .map(|s| format!(" ({})", s.label))
-                .unwrap_or_default();
-            format!("at {}{label}: ", path_text(&parts))
+    let mut text = text.to_string();
+    let mut recovered = Vec::new();
+    loop {
+        let e = match parse_once(&text) {
+            Ok(node) => return Ok((node, recovered)),
+            Err(e) => e,
         };
-        let mut msg = e.to_string();
-        if msg.starts_with("number out of range") {
-            let range = Params::spec_of(&parts.join("."))
-                .filter(|s| s.kind != Kind::Choice)
-                .map(|s| {
-                    format!(
-                        "; {}",
-                        range_text(s.min.unwrap_or(0.0), s.max.unwrap_or(0.0), s.unit)
-                    )
-                })
-                .unwrap_or_default();
-            msg = format!("{msg} (beyond the largest number, about 1.8e308){range}");
+        if recovered.len() < MAX_RECOVERED {
+            if let Some((path, start, end)) = bare_value(&text, &e) {
+                let token = text[start..end].trim().to_string();
+                let form = Params::spec_of(&path)
+                    .map(|s| match s.kind {
+                        Kind::Choice => format!("; must be one of {}", s.options.join(", ")),
+                        _ => format!(
+                            "; {}",
+                            range_text(s.min.unwrap_or(0.0), s.max.unwrap_or(0.0), s.unit)
+                        ),
+                    })
+                    .unwrap_or_default();
+                let what = if e.error.to_string().starts_with("number out of range") {
+                    "a number beyond the largest a double holds (about 1.8e308)"
+                } else {
+                    "not a JSON value (a number, a \"string\", true, false or null)"
+                };
+                recovered.push(Violation {
+                    suggestion: None,
+                    path,
+                    value: shown(&token),
+                    constraint: format!("{what}, at line {}{form}", e.error.line()),
+                });
+                text.replace_range(start..end, "null");
+                continue;
+            }
         }
-        ParamError::Parse(format!("{at}{msg}"))
-    })
+        return Err(syntax_error(e));
+    }
+}
+
+/// The message of a syntax error that is not a bare value.
+fn syntax_error(e: Syntax) -> ParamError {
+    let parts = e.parts;
+    let at = if parts.is_empty() {
+        String::new()
+    } else {
+        let p = parts.join(".");
+        let label = Params::spec_of(&p)
+            .map(|s| format!(" ({})", s.label))
+            .unwrap_or_default();
+        format!("at {}{label}: ", path_text(&parts))
+    };
+    ParamError::Parse(format!("{at}{}", e.error))
+}
+
+/// Where a syntax error is a bare value of a key (`"speed_km_per_h": NaN,`): the key's path
+/// and the byte range of the value in `text`; `None` for any other error.
+fn bare_value(text: &str, e: &Syntax) -> Option<(String, usize, usize)> {
+    use serde_json::error::Category;
+    if e.error.classify() != Category::Syntax || e.error.line() == 0 {
+        return None;
+    }
+    // The byte offset of the error: its line's start plus the column (1-based).
+    let line_start = if e.error.line() == 1 {
+        0
+    } else {
+        text.match_indices('\n').nth(e.error.line() - 2)?.0 + 1
+    };
+    let b = text.as_bytes();
+    let at = (line_start + e.error.column().saturating_sub(1)).min(b.len());
+    // Back to the colon that opens the value, over the value's own characters.
+    let mut i = at.min(b.len().saturating_sub(1));
+    while i > 0 && !b":,[{}]\"".contains(&b[i]) {
+        i -= 1;
+    }
+    if b.get(i) != Some(&b':') {
+        return None;
+    }
+    let start = i + 1;
+    // Forward to the comma or brace that ends it.
+    let mut end = start;
+    while end < b.len() && !b",}]\n\r".contains(&b[end]) {
+        end += 1;
+    }
+    let token = text.get(start..end)?.trim();
+    if token.is_empty() || token.contains(['"', '{', '[']) || end < at.min(b.len()) {
+        return None;
+    }
+    // The key before the colon.
+    let before = text[..i].trim_end();
+    let key_end = before.len().checked_sub(1)?;
+    if before.as_bytes()[key_end] != b'"' {
+        return None;
+    }
+    let key_start = before[..key_end].rfind('"')? + 1;
+    let key = &before[key_start..key_end];
+    let mut parts = e.parts.clone();
+    if parts.last().map(String::as_str) == Some(key) {
+        parts.pop();
+    }
+    parts.push(key.to_string());
+    Some((parts.join("."), start, end))
 }
 
 /// Every problem found while checking, and the plain value of what passed.
 struct Check {
     out: Vec<Violation>,
+    /// Paths whose value was not JSON (already reported; read as their default).
+    recovered: Vec<String>,
 }
 
 impl Check {
@@ -481,6 +577,9 @@ impl Check {
 
     /// A leaf: a number, a whole number its type holds, or one of the options.
     fn leaf(&mut self, path: &str, spec: &ParamSpec, node: Node) -> Option<Value> {
+        if node == Node::Null && self.recovered.iter().any(|p| p == path) {
+            return None;
+        }
         let range = || range_text(spec.min.unwrap_or(0.0), spec.max.unwrap_or(0.0), spec.unit);
         match (spec.kind, &node) {
             (Kind::Number, Node::Num(n)) => return Some(Value::from(n.as_f64())),
@@ -601,8 +700,11 @@ impl Params {
     pub fn read_json(text: &str) -> Result<(Params, Vec<Violation>), ParamError> {
         // A UTF-8 byte-order mark (as some editors and spreadsheets write) is not content.
         let text = text.strip_prefix('\u{feff}').unwrap_or(text);
-        let node = parse(text)?;
-        let mut check = Check { out: Vec::new() };
+        let (node, recovered) = parse(text)?;
+        let mut check = Check {
+            recovered: recovered.iter().map(|v| v.path.clone()).collect(),
+            out: recovered,
+        };
         let value = check.root(node)?;
         let params = serde_json::from_value(value)
             .map_err(|e| ParamError::Parse(format!("the checked tree does not read: {e}")))?;
@@ -612,7 +714,10 @@ impl Params {
     /// The value at `path` (any level: a group, `flats`, a flat, a leaf) checked as
     /// [`Params::read_json`] checks it there: the plain value, or every problem.
     pub(crate) fn checked_at(path: &str, value: Value) -> Result<Value, Vec<Violation>> {
-        let mut check = Check { out: Vec::new() };
+        let mut check = Check {
+            out: Vec::new(),
+            recovered: Vec::new(),
+        };
         let v = check.at(path, Node::from_value(value));
         match v {
             Some(v) if check.out.is_empty() => Ok(v),
@@ -690,19 +795,30 @@ mod tests {
     }
 
     #[test]
-    fn a_syntax_error_names_its_path_and_a_huge_number_its_range() {
-        let e = Params::read_json(r#"{"vehicle": {"body_mass_kg": 1e400}}"#)
-            .unwrap_err()
-            .to_string();
-        assert!(e.contains("vehicle.body_mass_kg (Car body mass)"), "{e}");
-        assert!(
-            e.contains("between 1000 and 200000 kg") && e.contains("line 1"),
-            "{e}"
+    fn a_bare_value_is_named_with_the_others_and_a_syntax_error_at_its_path() {
+        // Truth: JSON has no NaN, inf or hexadecimal numbers; 1e400 exceeds a double.
+        let v = problems(
+            "{\"vehicle\": {\"body_mass_kg\": 1e400, \"wheel_radius_m\": 9},\n \"simulation\": {\"speed_km_per_h\": NaN, \"duration_s\": 0x10}}",
         );
-        let e = Params::read_json(r#"{"simulation": {"speed_km_per_h": NaN}}"#)
+        assert_eq!(v.len(), 3, "{v:#?}");
+        let starts = [
+            "vehicle.body_mass_kg (Car body mass) = 1e400: a number beyond",
+            "simulation.speed_km_per_h (Speed) = NaN: not a JSON value",
+            "simulation.duration_s (Duration) = 0x10: not a JSON value",
+        ];
+        for (v, s) in v.iter().zip(starts) {
+            assert!(v.starts_with(s), "{v}");
+        }
+        assert!(v[0].contains("line 1") && v[0].contains("between 1000 and 200000 kg"));
+        assert!(v[1].contains("line 2"), "{}", v[1]);
+        // The tree read has the defaults in place of the bare values.
+        let (p, _) = Params::read_json("{\"simulation\": {\"speed_km_per_h\": NaN}}").unwrap();
+        assert_eq!(p.simulation.speed_km_per_h, 80.0);
+        // Any other syntax error stops the reading, named at its path.
+        let e = Params::read_json("{\"vehicle\": {\"body_mass_kg\": 5")
             .unwrap_err()
             .to_string();
-        assert!(e.contains("simulation.speed_km_per_h"), "{e}");
+        assert!(e.contains("at vehicle") && e.contains("EOF"), "{e}");
         let e = Params::read_json("").unwrap_err().to_string();
         assert!(e.contains("empty"), "{e}");
         let e = Params::read_json(&"[".repeat(100_000))
@@ -720,15 +836,15 @@ mod tests {
             "{}",
             &v[0][..80]
         );
-        let e = Params::read_json(&format!(
+        let v = problems(&format!(
             r#"{{"track": {{"elements_per_bay": {}}}}}"#,
             "9".repeat(400)
-        ))
-        .unwrap_err()
-        .to_string();
+        ));
         assert!(
-            e.contains("track.elements_per_bay") && !e.contains("9999999999"),
-            "{e}"
+            v[0].starts_with("track.elements_per_bay (Rail elements per sleeper bay) = 99999999")
+                && !v[0].contains(&"9".repeat(41)),
+            "{}",
+            v[0]
         );
     }
 }

@@ -129,7 +129,8 @@ pub fn modes_with_progress(
     rigid_track: bool,
     progress: &mut dyn FnMut(&ModalProgress),
 ) -> Result<ModesReport, EngineError> {
-    params.validate().map_err(EngineError::Invalid)?;
+    // Nothing is run: a measured profile need not cover a run's distance.
+    params.validate_model().map_err(EngineError::Invalid)?;
     if rigid_track {
         let v = crate::model::vehicle::VehicleModel::new(params);
         let n = 9;

@@ -21,6 +21,11 @@ use nalgebra::{DMatrix, DVector};
 use nalgebra_sparse::factorization::CscCholesky;
 use nalgebra_sparse::{CooMatrix, CscMatrix};
 
+/// A relative residual the Newton iteration accepts once 60 iterations have not reached its
+/// tolerance (1e-13 of the weight, 1e-11 of the compression): the round-off of parameters at
+/// the ends of their ranges, far below any effect on a run.
+const ROUND_OFF_RESIDUAL: f64 = 1e-9;
+
 /// The static state.
 #[derive(Debug, Clone)]
 pub struct StaticState {
@@ -265,9 +270,24 @@ pub fn solve_static(sys: &System, car_x: f64) -> Result<StaticState, EngineError
             break;
         }
         if iterations > 60 {
+            // Extreme but valid parameters (stiff springs under light masses) leave a
+            // residual at the round-off of their largest terms, above the tolerance: that is
+            // the solution, to the precision the numbers allow.
+            if res_f < ROUND_OFF_RESIDUAL && res_d < ROUND_OFF_RESIDUAL {
+                break;
+            }
             return Err(EngineError::Static {
                 reason: format!(
-                    "Newton iteration did not converge (force residual {res_f:.2e}, compression residual {res_d:.2e})"
+                    "Newton iteration did not converge (force residual {res_f:.2e} of the car's \
+                     weight, compression residual {res_d:.2e} of the static compression): the \
+                     car's weight (vehicle.body_mass_kg, vehicle.bogie_mass_kg, \
+                     vehicle.wheelset_mass_kg) finds no balance on its springs \
+                     (suspension.primary_stiffness_n_per_m, \
+                     suspension.secondary_stiffness_n_per_m), the contact \
+                     (contact.hertz_coefficient_n_per_m1_5) and the track \
+                     (track.pad_stiffness_n_per_m, track.ballast_stiffness_n_per_m, \
+                     track.subballast_stiffness_n_per_m, track.rail_bending_stiffness_n_m2); \
+                     move the most extreme of these towards their defaults"
                 ),
             });
         }

@@ -1,5 +1,6 @@
 //! Why a sweep could not be set up or completed.
 
+use crate::params::spec::{number_text, shown};
 use crate::params::ParamError;
 use crate::solver::EngineError;
 use thiserror::Error;
@@ -8,7 +9,7 @@ use thiserror::Error;
 #[derive(Debug, Error)]
 pub enum SweepError {
     /// The speeds do not parse or are out of range.
-    #[error("speeds `{text}`: {reason}")]
+    #[error("speeds `{}`: {reason}", shown(text))]
     Speeds {
         /// The speeds as given.
         text: String,
@@ -16,7 +17,7 @@ pub enum SweepError {
         reason: String,
     },
     /// The seeds do not parse or repeat.
-    #[error("seeds `{text}`: {reason}")]
+    #[error("seeds `{}`: {reason}", shown(text))]
     Seeds {
         /// The seeds as given.
         text: String,
@@ -24,7 +25,7 @@ pub enum SweepError {
         reason: String,
     },
     /// A limit is not a usable number.
-    #[error("limit {limit} = {value}: {reason}")]
+    #[error("limit {limit} = {}: {reason}", number_text(*.value))]
     Limit {
         /// Key of the limit (`wheel_rail_force`, ...).
         limit: &'static str,
@@ -34,7 +35,10 @@ pub enum SweepError {
         reason: String,
     },
     /// A limit's text is neither a number nor `off`.
-    #[error("limit {limit}: `{text}` is not a number; give a number or `off`")]
+    #[error(
+        "limit {limit}: `{}` is not a number; give a number or `off`",
+        shown(text)
+    )]
     LimitText {
         /// Key of the limit (`wheel_rail_force`, ...).
         limit: &'static str,

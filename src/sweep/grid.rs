@@ -2,6 +2,7 @@
 //! text (`10:160:10`, `40,60,80`; `1,2,3`, `1:5`) and checked, and the list of jobs it makes.
 
 use super::error::SweepError;
+use crate::params::spec::number_text;
 use crate::params::Params;
 use serde::{Deserialize, Serialize};
 
@@ -91,7 +92,8 @@ impl SweepGrid {
         for &v in &self.speeds_km_per_h {
             if !v.is_finite() || v < lo || v > hi {
                 return Err(bad(format!(
-                    "speed {v} km/h is outside {lo}–{hi} km/h (the range of simulation.speed_km_per_h)"
+                    "speed {} km/h is outside {lo}–{hi} km/h (the range of simulation.speed_km_per_h)",
+                    number_text(v)
                 )));
             }
         }
@@ -236,16 +238,23 @@ pub fn parse_speeds(text: &str) -> Result<Vec<f64>, SweepError> {
         let stop = number(given, parts[1], "stop")?;
         let step = number(given, parts[2], "step")?;
         if step <= 0.0 {
-            return Err(bad(format!("step {step} km/h must be positive")));
+            return Err(bad(format!(
+                "step {} km/h must be positive",
+                number_text(step)
+            )));
         }
         if stop < start {
-            return Err(bad(format!("stop {stop} km/h is below start {start} km/h")));
+            return Err(bad(format!(
+                "stop {} km/h is below start {} km/h",
+                number_text(stop),
+                number_text(start)
+            )));
         }
         let n = (stop - start) / step;
         if n > MAX_SPEEDS as f64 {
             return Err(bad(format!(
                 "{} speeds; at most {MAX_SPEEDS}",
-                n.floor() + 1.0
+                number_text(n.floor() + 1.0)
             )));
         }
         let k = n.round();

@@ -41,16 +41,10 @@ pub const PRIMARY_DEFLECTION_MAX_M: f64 = 0.4505;
 /// for it.
 pub const PROFILE_MAX_M: f64 = 0.1;
 
-/// The static deflection of the primary and secondary suspension (m) of a symmetric linear
-/// car: each of the 8 primary springs carries an eighth of the body and the two bogies, each
-/// of the 4 secondary springs a quarter of the body.
+/// The static deflection of the primary and secondary suspension (m)
+/// ([`crate::model::vehicle::static_suspension_deflection_m`]).
 pub fn static_deflections_m(p: &Params) -> (f64, f64) {
-    let v = &p.vehicle;
-    let s = &p.suspension;
-    let primary =
-        (v.body_mass_kg + 2.0 * v.bogie_mass_kg) * GRAVITY / (8.0 * s.primary_stiffness_n_per_m);
-    let secondary = v.body_mass_kg * GRAVITY / (4.0 * s.secondary_stiffness_n_per_m);
-    (primary, secondary)
+    crate::model::vehicle::static_suspension_deflection_m(p)
 }
 
 /// The suspension's static deflections against their bounds.

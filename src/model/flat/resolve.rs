@@ -24,7 +24,9 @@ impl fmt::Display for FlatIssue {
 /// Millimetres with a sensible number of digits, for messages.
 fn mm(x_m: f64) -> String {
     let v = x_m * 1e3;
-    if v.abs() >= 10.0 {
+    if v.is_nan() || v.abs() >= 1e6 {
+        format!("{v:.3e} mm")
+    } else if v.abs() >= 10.0 {
         format!("{v:.1} mm")
     } else {
         format!("{v:.3} mm")

@@ -162,7 +162,13 @@ impl OutDir {
             }
         }
         for m in missing.into_iter().rev() {
-            fs::create_dir(&m).map_err(|e| io_failure("create", &m, e))?;
+            fs::create_dir(&m).map_err(|e| {
+                if m == dir {
+                    io_failure("create", dir, e)
+                } else {
+                    io_failure("create", dir, format!("{}: {e}", m.display()))
+                }
+            })?;
             out.created.push(m);
         }
         for name in names {
@@ -274,7 +280,10 @@ impl OutFile {
             Some(p) if !p.as_os_str().is_empty() => p,
             _ => Path::new("."),
         };
-        let dir = OutDir::prepare(parent, &[])?;
+        let dir = OutDir::prepare(parent, &[]).map_err(|f| Failure {
+            code: f.code,
+            message: format!("cannot write {}: {}", path.display(), f.message),
+        })?;
         Ok(OutFile {
             dir,
             name,
