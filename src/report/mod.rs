@@ -9,15 +9,18 @@
 //! - [`ride`]: Sperling's index and EN 12299 comfort of the body channels;
 //! - [`summary`]: the `summary.json` document;
 //! - [`csv`](mod@csv): the `channels.csv` table;
-//! - [`compare`]: statistics of a run for comparing two runs (B/A), as the page does.
+//! - [`compare`]: statistics of a run for comparing two runs (B/A), as the page does;
+//! - [`quality`]: the run's self-check (a half-step re-run, the impact factor, contact loss).
 
 pub mod compare;
 pub mod csv;
+pub mod quality;
 pub mod ride;
 pub mod summary;
 
 pub use compare::{compare_digests, Comparison, RunDigest};
 pub use csv::{channels_csv, write_channels_csv, write_run_csv};
+pub use quality::Quality;
 pub use ride::{BodyComfort, BodySperling, ComfortBlocks};
 
 use crate::params::{Params, Wheel};
@@ -47,15 +50,21 @@ pub struct ReportOptions {
     /// Whether to compute EN 12299 comfort (about 90 ms for a 10 s record at 5 kHz, 8 % of
     /// the run): `summary.json` has it; a sweep row or a study case reads none of it.
     pub comfort: bool,
+    /// Whether to run the self-check ([`Quality::check`]: a re-run of the first
+    /// [`quality::HALF_STEP_MIN_WINDOW_S`]–5 % of the run at its step and at half of it, 3 % of
+    /// a default run): `summary.json` has it; a sweep row or a study case reads none of it.
+    pub quality: bool,
 }
 
 impl Default for ReportOptions {
-    /// Peaks over the whole record, 5 s Sperling windows, comfort: what `railvib run` reports.
+    /// Peaks over the whole record, 5 s Sperling windows, comfort, the self-check: what
+    /// `railvib run` reports.
     fn default() -> Self {
         ReportOptions {
             settle_s: None,
             sperling_window_s: SPERLING_WINDOW_S,
             comfort: true,
+            quality: true,
         }
     }
 }
@@ -129,6 +138,8 @@ pub struct RunReport {
     pub statics: Statics,
     /// Loss of contact, by [`Wheel::index`].
     pub contact_loss: [ContactLoss; Wheel::COUNT],
+    /// The run's self-check (none unless [`ReportOptions::quality`]).
+    pub quality: Option<Quality>,
     /// Everything the reader should know about the run that is not a number: each a
     /// sentence. Add with [`RunReport::push_warning`].
     pub warnings: Vec<String>,
@@ -168,7 +179,12 @@ impl RunReport {
                 None
             }
         };
+        let quality = options.quality.then(|| Quality::check(params, result));
+        if let Some(q) = &quality {
+            warnings.extend(q.warnings(params));
+        }
         RunReport {
+            quality,
             params: params.clone(),
             options: *options,
             duration_s: result.duration_s(),

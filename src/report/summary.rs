@@ -13,6 +13,10 @@
 //!   `error` for what could not be computed;
 //! - `contact_loss.<wheel>`: `total_s`, `events`, `first_s`;
 //! - `modes_hz`, `modes_dominant`: the car's natural frequencies on a rigid track;
+//! - `quality`: the run's self-check ([`super::quality`]): `impact_factor`,
+//!   `contact_loss_share`, `half_step` (`window_s`, `covers_first_strikes`,
+//!   `peak_contact_force_n`, `peak_contact_force_half_step_n`, `relative_change`, or
+//!   `error`), each with its bound (`…_max`);
 //! - `steps`, `time_step_s`, `dof`, `samples`, `run_time_s`, `params`, `warnings`.
 
 use super::ride::{BodyComfort, BodySperling};
@@ -58,6 +62,9 @@ impl RunReport {
         });
         if let Some(t) = self.run_time_s {
             doc["run_time_s"] = json!(t);
+        }
+        if let Some(q) = &self.quality {
+            doc["quality"] = q.to_value();
         }
         if let Some(m) = &self.modes {
             doc["modes_hz"] = json!(m.frequencies_hz);
@@ -239,6 +246,7 @@ mod tests {
             "run_time_s",
             "modes_hz",
             "modes_dominant",
+            "quality",
             "warnings",
         ] {
             assert!(s.get(key).is_some(), "{key}");
@@ -247,6 +255,12 @@ mod tests {
         assert_eq!(s["peaks"]["body.accel_z"]["resolution"], "output");
         assert_eq!(s["modes_hz"].as_array().unwrap().len(), 9);
         assert_eq!(s["warnings"], serde_json::json!([]));
+        assert!(
+            s["quality"]["half_step"]["relative_change"]
+                .as_f64()
+                .unwrap()
+                < 0.05
+        );
         report.push_warning("a flat longer than the contact patch");
         assert_eq!(
             report.summary()["warnings"][0],

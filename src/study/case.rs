@@ -161,6 +161,7 @@ pub fn report_options(options: &StudyOptions) -> ReportOptions {
         settle_s: Some(options.settle_s),
         sperling_window_s: options.sperling_window_s,
         comfort: false,
+        quality: false,
     }
 }
 

@@ -151,10 +151,11 @@ fn peak_abs(r: &RunReport, name: &str) -> Result<f64, SweepError> {
 }
 
 /// The report options of a sweep's run: peaks over the whole record, 5 s Sperling windows
-/// (as `railvib run`), no EN 12299 comfort (a row has none).
+/// (as `railvib run`), no EN 12299 comfort and no self-check (a row has none).
 pub fn report_options() -> ReportOptions {
     ReportOptions {
         comfort: false,
+        quality: false,
         ..ReportOptions::default()
     }
 }
