@@ -50,7 +50,7 @@ pub enum AnalysisError {
     },
     /// The time column does not increase (a reversed or unordered record).
     #[error(
-        "the time column does not increase at sample {index}: {} s follows {} s (time must \
+        "the time column (time_s) does not increase at sample {index}: {} s follows {} s (time must \
          increase by a constant step; is the record reversed or out of order?)",
         num(*.time_s),
         num(*.previous_s)
@@ -65,7 +65,7 @@ pub enum AnalysisError {
     },
     /// Every sample has the same time.
     #[error(
-        "the time column is constant ({} s in all {samples} samples): time must increase by a \
+        "the time column (time_s) is constant ({} s in all {samples} samples): time must increase by a \
          constant step",
         num(*.time_s)
     )]
