@@ -104,15 +104,22 @@ fn checks(p: &Params, run: bool) -> Vec<Violation> {
 fn across_fields(p: &Params, out: &mut Vec<Violation>) {
     let sim = &p.simulation;
     let v = &p.vehicle;
+    // Against a time step inside its own range only (one outside is reported there).
+    let step_in_range = Params::spec_of("simulation.time_step_s")
+        .and_then(|s| Some((s.min?, s.max?)))
+        .is_some_and(|(lo, hi)| (lo..=hi).contains(&sim.time_step_s));
     if sim.output_rate_hz.is_finite()
-        && sim.time_step_s.is_finite()
+        && step_in_range
         && sim.output_rate_hz * sim.time_step_s > 1.0 + 1e-9
     {
         out.push(Violation {
             suggestion: None,
             path: "simulation.output_rate_hz".into(),
             value: number_text(sim.output_rate_hz),
-            constraint: format!("must not exceed 1/time_step = {} Hz", 1.0 / sim.time_step_s),
+            constraint: format!(
+                "must not exceed 1/time_step = {} Hz",
+                number_text(1.0 / sim.time_step_s)
+            ),
         });
     }
     if sim.duration_s.is_finite()

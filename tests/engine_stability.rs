@@ -223,3 +223,37 @@ fn preflight_marks_the_time_step_with_the_limit_the_run_uses() {
         .iter()
         .all(|v| v.path != "simulation.time_step_s"));
 }
+
+// Truth: on an even track without a flat a steadily moving car has a periodic response (the
+// sleeper passing); a run that starts in the state it has under the moving car has no peak in
+// its first 0.5 s above the envelope of the rest. Held to 3 % above the later envelope;
+// channels that are zero in exact arithmetic (roll on a symmetric car and track, round-off
+// of 1e-12 and below; the even profile) to an absolute 1e-9. The body's modes (about 1 Hz,
+// a few % of critical damping) keep for seconds what the settling run leaves of its own
+// start: its channels, whose steady envelope is 1e-4 m/s² (a thousandth of what Sperling's
+// index rates), are held to 1.5×. From the static state the bogie pitch peaked at 15×.
+#[test]
+fn an_even_track_run_has_no_start_up_transient() {
+    let mut p = Params::default();
+    p.flats.clear();
+    p.simulation.duration_s = 2.0;
+    let r = run(&p);
+    let split = r.time_s.partition_point(|t| *t < 0.5);
+    let mut bad = Vec::new();
+    for c in &r.channels {
+        let peak = |s: &[f64]| s.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+        let (early, late) = (peak(&c.samples[..split]), peak(&c.samples[split..]));
+        let factor = if c.name.starts_with("body.") {
+            1.5
+        } else {
+            1.03
+        };
+        if early > factor * late + 1e-9 {
+            bad.push(format!("{} {:.2}×", c.name, early / late));
+        }
+    }
+    assert!(
+        bad.is_empty(),
+        "peaks above the later envelope in the first 0.5 s: {bad:?}"
+    );
+}

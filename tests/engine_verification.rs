@@ -345,7 +345,8 @@ fn a_soft_suspension_under_a_heavy_body_is_not_taken_for_a_blow_up() {
     // Truth: statics of springs in series. A 200 t body on secondary springs of 10 kN/m sits
     // (M_body·g/4)/k_s = 49 m lower relative to its bogies than unloaded: absurd as a car, but
     // an equilibrium the linear model holds still at, not a numerical blow-up (the blow-up
-    // check measures the car from where the run starts).
+    // check measures the car from where the run starts). The parameters refuse such a car
+    // before a run (validation::plausibility); the engine itself is run here.
     let mut p = Params::default();
     p.flats.clear();
     p.track.rail_model = RailModel::Local;
@@ -361,7 +362,9 @@ fn a_soft_suspension_under_a_heavy_body_is_not_taken_for_a_blow_up() {
         "{} vs {expected}",
         st.x[0] - bogies
     );
-    let r = run(&p);
+    // The parameters refuse this car (validation::plausibility); the engine is run as given.
+    assert!(railvib::solver::simulate(&p, &mut |_| true).is_err());
+    let r = railvib::solver::simulate_system(&sys, &mut |_| true).expect("run succeeds");
     assert!(
         peak(&r, "body.accel_z") < 1e-6,
         "{}",

@@ -6,7 +6,8 @@
 //!   run), is run twice more: at the run's time step and at half of it. An explicit scheme of
 //!   order 2 that has converged changes its peak contact force by far less than
 //!   [`HALF_STEP_CHANGE_MAX`] when the step is halved (Table 1's step: 0.03 % over the default
-//!   window, docs/MODEL.md §7 and §8); a larger change means that the peaks depend on the step, i.e. are not a result of
+//!   window, docs/MODEL.md §7 and §8); both re-runs start from the static state (no settling
+//!   run of the `fe` track). a larger change means that the peaks depend on the step, i.e. are not a result of
 //!   the model. Costs 3× the window: 3 % of a default 10 s run.
 //! - **Impact factor**: the peak contact force over the largest static wheel load. Measured
 //!   impact factors of wheel flats are 2–6 (docs/MODEL.md §11); above
@@ -14,9 +15,13 @@
 //! - **Contact loss share**: the largest share of the run a wheel spends off the rail; above
 //!   [`CONTACT_LOSS_SHARE_MAX`] the car bounces along the track rather than runs on it.
 
+use crate::model::excitation::Excitations;
+use crate::model::track::TrackKind;
 use crate::params::Params;
 use crate::results::RunResult;
-use crate::solver::{simulate, EngineError};
+use crate::solver::run::simulate_system_settled;
+use crate::solver::system::System;
+use crate::validation::Validate;
 use serde_json::{json, Value};
 
 /// Largest relative change of the peak contact force when the time step is halved.
@@ -103,11 +108,14 @@ fn half_step(p: &Params) -> Result<HalfStep, String> {
     short.simulation.duration_s = window_s;
     let mut half = short.clone();
     half.simulation.time_step_s = p.simulation.time_step_s / 2.0;
+    // Both from the static state, without the settling run of the `fe` track (which would
+    // cost five times the window): like is compared with like.
     let run = |q: &Params| -> Result<f64, String> {
-        let r = simulate(q, &mut |_| true).map_err(|e| match e {
-            EngineError::Invalid(e) => format!("not possible: {e}"),
-            e => format!("failed: {e}"),
-        })?;
+        q.validate().map_err(|e| format!("not possible: {e}"))?;
+        let ex = Excitations::from_params(q).map_err(|e| format!("failed: {e}"))?;
+        let sys = System::new(q, TrackKind::kind_for_params(q), ex);
+        let r = simulate_system_settled(&sys, 0.0, &mut |_| true)
+            .map_err(|e| format!("failed: {e}"))?;
         peak_contact_force(&r).ok_or_else(|| "not possible: the run has no contact force".into())
     };
     let peak_force_n = run(&short).map_err(|e| format!("the re-run at the run's step {e}"))?;
@@ -216,6 +224,7 @@ impl Quality {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::solver::simulate;
 
     // Truth: the flat's centre reaches the contact once angle·R has rolled: Table 1's wheel
     // (R = 0.4505 m), 180°, 80 km/h: π·0.4505/22.22 = 0.0637 s, plus 0.03 s, inside the

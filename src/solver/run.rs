@@ -30,6 +30,14 @@ use wide::f64x2;
 /// from the unloaded track.
 const BLOWUP_LIMIT: f64 = 1.0;
 
+/// Time (s) the car runs on the `fe` track without excitations before t = 0, so that the run
+/// starts in the state the track and the car have under the moving car (docs/MODEL.md §3.1):
+/// the transient of a start from the static state (bogie pitch, wheelset and rail
+/// accelerations up to 15× their steady values on an even track at 80 km/h) has decayed to
+/// within 2 % of the steady sleeper-passing response by then, but for the body's lightly
+/// damped modes (test: tests/engine_stability.rs). Costs 5 % of a default 10 s run.
+pub const SETTLE_S: f64 = 0.5;
+
 /// Runs the parameters as given (validated first), with the excitations they describe.
 /// `progress` receives the simulated fraction (0–1) about 200 times and may return `false`
 /// to cancel.
@@ -65,6 +73,9 @@ pub struct Stepper<'a> {
     /// Window position of the car centre.
     pub car_x: f64,
     shifts: u64,
+    /// Steps run before t = 0 (the settling run on the `fe` track): the car's travel counts
+    /// them, the excitations' time does not.
+    pre_steps: u64,
     /// The car's coordinates at the start (the blow-up check measures from them).
     car_start: [f64; NV],
 }
@@ -87,6 +98,7 @@ impl<'a> Stepper<'a> {
             dt,
             car_x: sys.car_x0,
             shifts: 0,
+            pre_steps: 0,
         };
         s.evaluate(0.0);
         // The increment before the first step that makes the central-difference update below
@@ -121,14 +133,15 @@ impl<'a> Stepper<'a> {
         let t1 = (self.step + 1) as f64 * dt;
         if sys.track.kind == TrackKind::Fe {
             let bay = sys.track.spacing_m;
-            let ahead = sys.distance(t1) - self.shifts as f64 * bay;
+            let travel = sys.distance((self.step + self.pre_steps + 1) as f64 * dt);
+            let ahead = travel - self.shifts as f64 * bay;
             if ahead > bay {
                 for buf in [&mut self.x, &mut self.v, &mut self.a, &mut self.dx] {
                     sys.track.shift_bay(&mut buf[NV..]);
                 }
                 self.shifts += 1;
             }
-            self.car_x = sys.car_x0 + sys.distance(t1) - self.shifts as f64 * bay;
+            self.car_x = sys.car_x0 + travel - self.shifts as f64 * bay;
         } else if sys.track.kind == TrackKind::PaperZone && sys.track.zone_travels {
             self.zone_advance(t1);
         }
@@ -175,6 +188,25 @@ impl<'a> Stepper<'a> {
         self.car_x = sys.car_x0 + sys.distance(t1) - self.shifts as f64 * bay;
     }
 
+    /// `fe`: runs the car for `steps` steps on `quiet` (the same car and track without
+    /// excitations) and makes the state reached the state at t = 0 of the system the stepper
+    /// was made for, the window where it is.
+    fn settle(&mut self, quiet: &'a System, steps: u64) -> Result<(), EngineError> {
+        let sys = self.sys;
+        self.sys = quiet;
+        for k in 1..=steps {
+            self.advance();
+            if k % 256 == 0 || k == steps {
+                self.check()?;
+            }
+        }
+        self.sys = sys;
+        self.pre_steps = self.step;
+        self.step = 0;
+        self.evaluate(0.0);
+        Ok(())
+    }
+
     /// Errors if any coordinate is not finite or beyond the blow-up limit.
     pub fn check(&self) -> Result<(), EngineError> {
         check_finite(self.sys, &self.x, &self.car_start, self.time())
@@ -192,9 +224,20 @@ struct FastPeak {
     time_s: f64,
 }
 
-/// Runs an assembled system from its static equilibrium.
+/// Runs an assembled system from its static equilibrium (on the `fe` track after a settling
+/// run of [`SETTLE_S`]).
 pub fn simulate_system(
     sys: &System,
+    progress: &mut dyn FnMut(f64) -> bool,
+) -> Result<RunResult, EngineError> {
+    simulate_system_settled(sys, SETTLE_S, progress)
+}
+
+/// [`simulate_system`] with a settling run of `settle_s` on the `fe` track (0: none, the run
+/// starts from the static state with the convected velocities).
+pub fn simulate_system_settled(
+    sys: &System,
+    settle_s: f64,
     progress: &mut dyn FnMut(f64) -> bool,
 ) -> Result<RunResult, EngineError> {
     let sim = &sys.params.simulation;
@@ -212,7 +255,11 @@ pub fn simulate_system(
     let mut v0 = vec![0.0; n];
     sys.track
         .convected_velocity(&st.x[NV..], sys.speed, &mut v0[NV..]);
+    let quiet = System::new(&sys.params, sys.track.kind, Excitations::none());
     let mut s = Stepper::new(sys, st.x.clone(), v0, dt);
+    if sys.track.kind == TrackKind::Fe && sys.speed > 0.0 && settle_s > 0.0 {
+        s.settle(&quiet, (settle_s / dt).round() as u64)?;
+    }
 
     let probes = channel_list(sys);
     let mut channels: Vec<Channel> = probes
