@@ -225,13 +225,19 @@ struct FastPeak {
 }
 
 /// Runs an assembled system from its static equilibrium (on the `fe` track after a settling
-/// run of [`SETTLE_S`]).
+/// run of [`SETTLE_S`], or of five times the run's duration where that is shorter).
 pub fn simulate_system(
     sys: &System,
     progress: &mut dyn FnMut(f64) -> bool,
 ) -> Result<RunResult, EngineError> {
-    simulate_system_settled(sys, SETTLE_S, progress)
+    // A run shorter than 0.1 s (a look at the first instants, not at steady peaks) settles
+    // for five times its own length at most, so that its cost stays within 6× its steps.
+    let settle_s = SETTLE_S.min(SETTLE_RUN_LENGTHS * sys.params.simulation.duration_s);
+    simulate_system_settled(sys, settle_s, progress)
 }
+
+/// Longest settling run as a multiple of the run's own duration.
+const SETTLE_RUN_LENGTHS: f64 = 5.0;
 
 /// [`simulate_system`] with a settling run of `settle_s` on the `fe` track (0: none, the run
 /// starts from the static state with the convected velocities).
