@@ -104,6 +104,14 @@ impl Node {
         }
     }
 
+    /// For a list where an object belongs: why it is not read (nothing for other kinds).
+    fn positional_note(&self) -> &'static str {
+        match self {
+            Node::Arr(_) => ": a list is not read by position",
+            _ => "",
+        }
+    }
+
     /// The node as a plain JSON value (the last of repeated keys).
     fn into_value(self) -> Value {
         match self {
@@ -477,9 +485,10 @@ impl Check {
                 group,
                 node.describe(),
                 format!(
-                    "must be an object {{...}} of named fields ({}), not {}: a list is not read by position",
+                    "must be an object {{...}} of named fields ({}), not {}{}",
                     fields.join(", "),
-                    node.kind()
+                    node.kind(),
+                    node.positional_note()
                 ),
             );
             return None;
@@ -546,9 +555,10 @@ impl Check {
                 path,
                 node.describe(),
                 format!(
-                    "must be an object {{...}} of named fields ({}), not {}: a list is not read by position",
+                    "must be an object {{...}} of named fields ({}), not {}{}",
                     fields.join(", "),
-                    node.kind()
+                    node.kind(),
+                    node.positional_note()
                 ),
             );
             return None;
