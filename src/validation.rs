@@ -11,13 +11,31 @@ use crate::model::flat::resolve;
 use crate::model::irregularity::{
     band_m, check_band, run_end_m, IrregularityError, MIN_WAVELENGTH_M,
 };
+use crate::params::spec::number_text;
 use crate::params::{Flat, IrregularityKind, ParamError, Params, Vehicle, Violation};
+
+pub mod plausibility;
 
 /// The checks of a parameter set.
 pub trait Validate {
     /// Every violated constraint, in order: field ranges, across fields, against the model
     /// (empty when valid).
     fn violations(&self) -> Vec<Violation>;
+
+    /// [`Validate::violations`] of the model alone, for what runs nothing (`modes`,
+    /// `irregularity`): all but the checks against a run (a measured profile covering the
+    /// distance the car runs).
+    fn model_violations(&self) -> Vec<Violation>;
+
+    /// `Ok` when [`Validate::model_violations`] is empty, else all of them.
+    fn validate_model(&self) -> Result<(), ParamError> {
+        let v = self.model_violations();
+        if v.is_empty() {
+            Ok(())
+        } else {
+            Err(ParamError::Invalid(v))
+        }
+    }
 
     /// `Ok` when [`Validate::violations`] is empty, else all of them.
     fn validate(&self) -> Result<(), ParamError> {
@@ -32,12 +50,53 @@ pub trait Validate {
 
 impl Validate for Params {
     fn violations(&self) -> Vec<Violation> {
-        let mut out = self.field_violations();
-        across_fields(self, &mut out);
-        flat_geometry(&self.flats, &self.vehicle, &mut out);
-        irregularity(self, &mut out);
-        out
+        checks(self, true)
     }
+
+    fn model_violations(&self) -> Vec<Violation> {
+        checks(self, false)
+    }
+}
+
+fn checks(p: &Params, run: bool) -> Vec<Violation> {
+    let mut out = p.field_violations();
+    across_fields(p, &mut out);
+    // A flat with a field out of its own range is reported there; the checks of its
+    // geometry would only repeat it with the out-of-range number.
+    let in_range: Vec<Flat> = p
+        .flats
+        .iter()
+        .enumerate()
+        .filter(|(i, _)| {
+            let prefix = format!("flats.{i}.");
+            !out.iter().any(|v| v.path.starts_with(&prefix))
+        })
+        .map(|(_, f)| f.clone())
+        .collect();
+    let index: Vec<usize> = (0..p.flats.len())
+        .filter(|i| {
+            let prefix = format!("flats.{i}.");
+            !out.iter().any(|v| v.path.starts_with(&prefix))
+        })
+        .collect();
+    let mut flats_out = Vec::new();
+    flat_checks(&in_range, &p.vehicle, &mut flats_out);
+    flat_geometry(&in_range, &p.vehicle, &mut flats_out);
+    // Back to the flats' own indices.
+    for mut v in flats_out {
+        if let Some(rest) = v.path.strip_prefix("flats.") {
+            if let Some((i, field)) = rest.split_once('.') {
+                if let Ok(k) = i.parse::<usize>() {
+                    v.path = format!("flats.{}.{field}", index[k]);
+                }
+            }
+        }
+        out.push(v);
+    }
+    irregularity(p, run, &mut out);
+    plausibility::statics(p, &mut out);
+    plausibility::profile(p, &mut out);
+    out
 }
 
 /// Checks across the fields of the run and the car: the output rate and the number of steps
@@ -45,15 +104,22 @@ impl Validate for Params {
 fn across_fields(p: &Params, out: &mut Vec<Violation>) {
     let sim = &p.simulation;
     let v = &p.vehicle;
+    // Against a time step inside its own range only (one outside is reported there).
+    let step_in_range = Params::spec_of("simulation.time_step_s")
+        .and_then(|s| Some((s.min?, s.max?)))
+        .is_some_and(|(lo, hi)| (lo..=hi).contains(&sim.time_step_s));
     if sim.output_rate_hz.is_finite()
-        && sim.time_step_s.is_finite()
+        && step_in_range
         && sim.output_rate_hz * sim.time_step_s > 1.0 + 1e-9
     {
         out.push(Violation {
             suggestion: None,
             path: "simulation.output_rate_hz".into(),
-            value: format!("{}", sim.output_rate_hz),
-            constraint: format!("must not exceed 1/time_step = {} Hz", 1.0 / sim.time_step_s),
+            value: number_text(sim.output_rate_hz),
+            constraint: format!(
+                "must not exceed 1/time_step = {} Hz",
+                number_text(1.0 / sim.time_step_s)
+            ),
         });
     }
     if sim.duration_s.is_finite()
@@ -63,7 +129,7 @@ fn across_fields(p: &Params, out: &mut Vec<Violation>) {
         out.push(Violation {
             suggestion: None,
             path: "simulation.duration_s".into(),
-            value: format!("{}", sim.duration_s),
+            value: number_text(sim.duration_s),
             constraint: format!(
                 "duration / time_step must not exceed 5e7 steps (time step {} s)",
                 sim.time_step_s
@@ -74,20 +140,24 @@ fn across_fields(p: &Params, out: &mut Vec<Violation>) {
         out.push(Violation {
             suggestion: None,
             path: "vehicle.wheelset_half_distance_m".into(),
-            value: format!("{}", v.wheelset_half_distance_m),
+            value: number_text(v.wheelset_half_distance_m),
             constraint: format!(
                 "must be less than vehicle.bogie_pivot_half_distance_m = {} m (the bogies would overlap)",
                 v.bogie_pivot_half_distance_m
             ),
         });
     }
-    for (i, f) in p.flats.iter().enumerate() {
+}
+
+/// Each flat's size against the wheel (a quarter of the circumference, 5 % of the radius).
+fn flat_checks(flats: &[Flat], v: &Vehicle, out: &mut Vec<Violation>) {
+    for (i, f) in flats.iter().enumerate() {
         let circumference = 2.0 * std::f64::consts::PI * v.wheel_radius_m;
         if f.length_m > 0.25 * circumference {
             out.push(Violation {
                 suggestion: None,
                 path: format!("flats.{i}.length_m"),
-                value: format!("{}", f.length_m),
+                value: number_text(f.length_m),
                 constraint: format!(
                     "must be at most a quarter of the wheel circumference ({:.4} m)",
                     0.25 * circumference
@@ -98,7 +168,7 @@ fn across_fields(p: &Params, out: &mut Vec<Violation>) {
             out.push(Violation {
                 suggestion: None,
                 path: format!("flats.{i}.depth_m"),
-                value: format!("{}", f.depth_m),
+                value: number_text(f.depth_m),
                 constraint: format!(
                     "must be less than 5 % of the wheel radius ({} mm)",
                     crate::params::display::to_display_text(
@@ -128,7 +198,7 @@ fn flat_geometry(flats: &[Flat], vehicle: &Vehicle, out: &mut Vec<Violation>) {
             out.push(Violation {
                 suggestion: None,
                 path: format!("flats.{i}.{}", e.field),
-                value: format!("{}", e.value),
+                value: number_text(e.value),
                 constraint: e.message,
             });
         }
@@ -137,7 +207,7 @@ fn flat_geometry(flats: &[Flat], vehicle: &Vehicle, out: &mut Vec<Violation>) {
 
 /// Consistency of the irregularity parameters with the run; appends violations with paths
 /// `irregularity.<field>`.
-fn irregularity(p: &Params, out: &mut Vec<Violation>) {
+fn irregularity(p: &Params, run: bool, out: &mut Vec<Violation>) {
     let i = &p.irregularity;
     if let Some((lo, hi)) = band_m(p) {
         if let Err(e) = check_band(lo, hi) {
@@ -149,7 +219,7 @@ fn irregularity(p: &Params, out: &mut Vec<Violation>) {
             out.push(Violation {
                 suggestion: None,
                 path: path.into(),
-                value: format!("{value}"),
+                value: number_text(value),
                 constraint: e.to_string(),
             });
         }
@@ -169,7 +239,7 @@ fn irregularity(p: &Params, out: &mut Vec<Violation>) {
             None => Some(IrregularityError::NoMeasured),
             Some(m) => m.validate().err().map(IrregularityError::from).or_else(|| {
                 let (first, last) = (m.x_m[0], m.x_m[m.x_m.len() - 1]);
-                (end.is_finite() && (first > 0.0 || last < end)).then_some(
+                (run && end.is_finite() && (first > 0.0 || last < end)).then_some(
                     IrregularityError::TooShort {
                         first,
                         last,

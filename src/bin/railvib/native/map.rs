@@ -1,15 +1,15 @@
 //! `railvib sweep --vary …`: a map, the speed sweep at every value of one or two varied
 //! parameters (docs/SWEEP.md), on the crate's one job runner; writes map.json and map.csv.
 
-use super::failure::{io_fail, load_params, print_warnings, write_file, Failure};
+use super::failure::{load_params, print_warnings, Failure, Use};
+use super::io::OutDir;
 use super::sweep::{limit_arg, SweepArgs};
 use railvib::sweep::{map_warnings, run_map, validate_map, LimitKind, Limits, MapEvent, MapGrid};
-use std::fs;
 use std::sync::atomic::{AtomicI64, Ordering};
 use std::time::Instant;
 
 pub fn map(a: SweepArgs) -> Result<(), Failure> {
-    let params = load_params(a.p)?;
+    let params = load_params(a.p, Use::Run)?;
     let vary: Vec<&str> = a.vary.iter().map(String::as_str).collect();
     let grid = MapGrid::parse(&vary, a.speeds, a.seeds)?;
     let mut limits = Limits::default();
@@ -18,6 +18,7 @@ pub fn map(a: SweepArgs) -> Result<(), Failure> {
     }
     // Everything is checked before anything runs or is written: every point at every speed.
     validate_map(&params, &grid, &limits)?;
+    let mut outputs = OutDir::prepare(a.out, &["map.json", "map.csv"])?;
     print_warnings(&map_warnings(&params, &grid));
     let points = grid.points();
     let njobs = grid.jobs().len();
@@ -28,7 +29,7 @@ pub fn map(a: SweepArgs) -> Result<(), Failure> {
         .iter()
         .map(|v| format!("{} ({} values)", v.path, v.values.len()))
         .collect();
-    eprintln!(
+    say!(
         "railvib: map of {} × sweep of {} speed(s) × {} seed(s) = {njobs} run(s) on {} thread(s); varied: {}",
         points.len(),
         grid.speeds_km_per_h.len(),
@@ -46,7 +47,7 @@ pub fn map(a: SweepArgs) -> Result<(), Failure> {
                 .map(|x| x.path.as_str())
                 .collect::<Vec<_>>(),
         ) {
-            eprintln!("railvib: {} leads: {}", v.path, d.rule);
+            say!("railvib: {} leads: {}", v.path, d.rule);
         }
     }
     let start = Instant::now();
@@ -55,7 +56,7 @@ pub fn map(a: SweepArgs) -> Result<(), Failure> {
         MapEvent::Progress { fraction, .. } => {
             let pct = (fraction * 100.0) as i64 / 10 * 10;
             if last.fetch_max(pct, Ordering::Relaxed) < pct {
-                eprintln!(
+                say!(
                     "railvib: {pct:3} % of the map ({:.1} s elapsed)",
                     start.elapsed().as_secs_f64()
                 );
@@ -73,7 +74,7 @@ pub fn map(a: SweepArgs) -> Result<(), Failure> {
                 .seed
                 .map(|s| format!(" seed {s}"))
                 .unwrap_or_default();
-            eprintln!(
+            say!(
                 "railvib: [{done}/{total}] {}, {} km/h{seed}: peak force {:.1} kN, dynamic factor {:.2} ({seconds:.1} s)",
                 grid.describe(&points[job.point]),
                 job.job.speed_km_per_h,
@@ -84,18 +85,18 @@ pub fn map(a: SweepArgs) -> Result<(), Failure> {
     };
     let result = run_map(&params, &grid, &limits, threads, &on_event)?;
     let run_time = start.elapsed().as_secs_f64();
-    fs::create_dir_all(a.out).map_err(|e| io_fail("create", a.out, e))?;
     let json_path = a.out.join("map.json");
-    write_file(
-        &json_path,
+    outputs.write_text(
+        "map.json",
         &result.to_json_document(run_time, threads.min(njobs)),
     )?;
     let csv_path = a.out.join("map.csv");
-    write_file(&csv_path, &result.to_csv())?;
+    outputs.write_text("map.csv", &result.to_csv())?;
+    outputs.commit()?;
     for line in result.summary_lines() {
-        eprintln!("railvib: {line}");
+        say!("railvib: {line}");
     }
-    eprintln!(
+    say!(
         "railvib: {njobs} run(s) in {run_time:.2} s; wrote {} and {}",
         json_path.display(),
         csv_path.display()
