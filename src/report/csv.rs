@@ -1,10 +1,14 @@
 //! `channels.csv`, the one writer of a run's channels for the command line (`railvib run`)
-//! and the page's download: a header `time_s,<channel>,…`, then one line per output sample,
-//! the time as Rust prints it (shortest text that reads back exactly) and every sample in
-//! exponent form (`1.5e-3`).
+//! and the page's download: a header `time_s,<channel>,…`, then one line per output sample.
+//! Every number, the time included, is the shortest decimal text that reads back as the same
+//! f64 (zmij, docs/MODEL.md §8): plain decimals from 1e-5 up to 1e16 (`0.0015`,
+//! `61573.25`, `2.0`, `0.0`), exponent form outside (`1.5e-7`, `2.5e+16`).
 
 use crate::results::RunResult;
 use std::io::{self, Write};
+
+/// Bytes gathered before they are handed to the writer.
+const CHUNK: usize = 1 << 16;
 
 /// Writes the table of `time_s` and the `columns` (`(name, samples)`, each as long as
 /// `time_s`).
@@ -23,19 +27,27 @@ pub fn write_channels_csv<W: Write>(
             ),
         ));
     }
-    write!(out, "time_s")?;
+    let mut line = Vec::with_capacity(CHUNK + 32 * (columns.len() + 1));
+    line.extend_from_slice(b"time_s");
     for (name, _) in columns {
-        write!(out, ",{name}")?;
+        line.push(b',');
+        line.extend_from_slice(name.as_bytes());
     }
-    writeln!(out)?;
+    line.push(b'\n');
+    let mut number = zmij::Buffer::new();
     for (i, t) in time_s.iter().enumerate() {
-        write!(out, "{t}")?;
+        line.extend_from_slice(number.format(*t).as_bytes());
         for (_, c) in columns {
-            write!(out, ",{:e}", c[i])?;
+            line.push(b',');
+            line.extend_from_slice(number.format(c[i]).as_bytes());
         }
-        writeln!(out)?;
+        line.push(b'\n');
+        if line.len() >= CHUNK {
+            out.write_all(&line)?;
+            line.clear();
+        }
     }
-    Ok(())
+    out.write_all(&line)
 }
 
 /// Writes every channel of a run.
@@ -50,7 +62,7 @@ pub fn write_run_csv<W: Write>(out: &mut W, r: &RunResult) -> io::Result<()> {
 
 /// `channels.csv` of `time_s` and `columns` as a string.
 pub fn channels_csv(time_s: &[f64], columns: &[(&str, &[f64])]) -> io::Result<String> {
-    let mut v = Vec::with_capacity(16 * (columns.len() + 1) * time_s.len() + 64);
+    let mut v = Vec::with_capacity(22 * (columns.len() + 1) * time_s.len() + 64);
     write_channels_csv(&mut v, time_s, columns)?;
     Ok(String::from_utf8(v).expect("CSV is UTF-8"))
 }
@@ -63,11 +75,54 @@ mod tests {
     fn the_table_has_the_header_and_one_line_per_sample() {
         // Truth: the format stated above, typed out.
         let text = channels_csv(
-            &[0.0, 0.5],
-            &[("a", &[1.5e-3, -2.0]), ("b", &[0.0, 61573.25])],
+            &[0.0, 0.5, 7.500000000000001e-5],
+            &[
+                ("a", &[1.5e-3, -2.0, 1.25e-7]),
+                ("b", &[0.0, 61573.25, -3.0e20]),
+            ],
         )
         .unwrap();
-        assert_eq!(text, "time_s,a,b\n0,1.5e-3,0e0\n0.5,-2e0,6.157325e4\n");
+        assert_eq!(
+            text,
+            "time_s,a,b\n0.0,0.0015,0.0\n0.5,-2.0,61573.25\n\
+             0.00007500000000000001,1.25e-7,-3e+20\n"
+        );
         assert!(channels_csv(&[0.0], &[("a", &[1.0, 2.0])]).is_err());
+    }
+
+    /// Truth: the numbers themselves. Every value written reads back (Rust's correctly
+    /// rounded `f64::from_str`) as the same bits, over magnitudes from subnormal to 1e300,
+    /// both signs, the times of a 2.5e-5 s step and values one unit in the last place apart.
+    #[test]
+    fn every_number_reads_back_bit_identical() {
+        let mut values = vec![
+            0.0,
+            -0.0,
+            f64::MIN_POSITIVE,
+            5e-324,
+            f64::MAX,
+            1e-5,
+            1e16,
+            0.1 + 0.2,
+        ];
+        let mut x = 0.7368_f64;
+        for e in -300..300 {
+            // A deterministic scatter of mantissas over every decade.
+            x = (x * 3.987_654_321).fract() + 0.1;
+            let v = x * 10f64.powi(e);
+            values.extend([v, -v, f64::from_bits(v.to_bits() + 1)]);
+        }
+        let time: Vec<f64> = (0..values.len()).map(|i| i as f64 * 2.5e-5).collect();
+        let text = channels_csv(&time, &[("v", &values)]).unwrap();
+        let mut lines = text.lines();
+        assert_eq!(lines.next(), Some("time_s,v"));
+        let mut n = 0;
+        for ((line, t), v) in lines.zip(&time).zip(&values) {
+            let (ta, va) = line.split_once(',').unwrap();
+            assert_eq!(ta.parse::<f64>().unwrap().to_bits(), t.to_bits(), "{line}");
+            assert_eq!(va.parse::<f64>().unwrap().to_bits(), v.to_bits(), "{line}");
+            n += 1;
+        }
+        assert_eq!(n, values.len());
     }
 }
