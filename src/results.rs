@@ -57,9 +57,24 @@ pub struct RunResult {
     /// Per channel (same order), the peak over every time step where it is tracked (contact
     /// forces and vehicle accelerations); `None` where only the output samples are known.
     pub step_peaks: Vec<Option<Peak>>,
+    /// The channels tracked at every time step that a channel selection left out of
+    /// `channels` (`solver::simulate_selected`): their every-step peaks; empty when every
+    /// channel is stored.
+    pub unsampled: Vec<UnsampledChannel>,
     /// Warnings about the parameters of the run, found before it (inputs used as given
     /// although not physically consistent, and the like). Empty when there are none.
     pub warnings: Vec<String>,
+}
+
+/// A channel tracked at every time step whose samples were not stored.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct UnsampledChannel {
+    /// Stable name, e.g. `wheelset1.accel_z`.
+    pub name: String,
+    /// Unit.
+    pub unit: &'static str,
+    /// The peak over every time step of the run.
+    pub peak: Peak,
 }
 
 /// Static compression of the primary and secondary suspension (m).
@@ -121,11 +136,17 @@ impl RunResult {
         self.step_peaks.get(i).copied().flatten().is_some()
     }
 
-    /// Peak of the named channel over the whole record: over every time step where tracked,
-    /// else over the samples.
+    /// Peak of the named channel over the whole record: over every time step where tracked
+    /// (sampled or not), else over the samples.
     pub fn peak(&self, name: &str) -> Option<Peak> {
-        let i = self.channel_index(name)?;
-        Some(self.peak_after(i, 0.0).0)
+        match self.channel_index(name) {
+            Some(i) => Some(self.peak_after(i, 0.0).0),
+            None => self
+                .unsampled
+                .iter()
+                .find(|c| c.name == name)
+                .map(|c| c.peak),
+        }
     }
 
     /// Peak of channel `i` over t ≥ `from_s`: the every-step peak where it is tracked, falls

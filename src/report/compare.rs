@@ -39,14 +39,16 @@ impl RunReport {
             channels: self
                 .channels
                 .iter()
-                .map(|c| {
+                .filter_map(|c| {
+                    // Sampled channels only: the others have no rms.
+                    let rms = c.rms?;
                     let stats = ChannelStats {
                         max_abs: c.peak.max_abs,
-                        rms: c.rms,
-                        crest_factor: ratio(c.peak.max_abs, c.rms),
+                        rms,
+                        crest_factor: ratio(c.peak.max_abs, rms),
                         peak_time_s: c.peak.time_s,
                     };
-                    (c.name.clone(), stats)
+                    Some((c.name.clone(), stats))
                 })
                 .collect(),
             sperling: self

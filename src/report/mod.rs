@@ -74,8 +74,9 @@ pub struct ChannelSummary {
     /// Whether the channel's peak is tracked at every time step (contact forces and vehicle
     /// accelerations): `resolution: step` in `summary.json`.
     pub step_tracked: bool,
-    /// Root mean square over the whole record.
-    pub rms: f64,
+    /// Root mean square over the whole record; `None` for a channel whose samples a channel
+    /// selection left out (only its every-step peak is known).
+    pub rms: Option<f64>,
 }
 
 /// The car's natural frequencies on a rigid track (wheelsets held), ascending.
@@ -138,7 +139,7 @@ impl RunReport {
     /// The report of run `result` of `params`.
     pub fn build(params: &Params, result: &RunResult, options: &ReportOptions) -> RunReport {
         let from_s = options.settle_s.unwrap_or(0.0);
-        let channels = result
+        let mut channels: Vec<ChannelSummary> = result
             .channels
             .iter()
             .enumerate()
@@ -150,10 +151,21 @@ impl RunReport {
                     peak,
                     source,
                     step_tracked: result.step_tracked(i),
-                    rms: crate::analysis::comfort::rms(&c.samples),
+                    rms: Some(crate::analysis::comfort::rms(&c.samples)),
                 }
             })
             .collect();
+        // The channels a selection left unsampled: their every-step peaks, where they fall
+        // inside the evaluation interval (otherwise the peak inside it is not known).
+        let inside = result.unsampled.iter().filter(|c| c.peak.time_s >= from_s);
+        channels.extend(inside.map(|c| ChannelSummary {
+            name: c.name.clone(),
+            unit: c.unit,
+            peak: c.peak,
+            source: PeakSource::Step,
+            step_tracked: true,
+            rms: None,
+        }));
         // The run's own warnings (found before it, from the parameters) first.
         let mut warnings = result.warnings.clone();
         let modes = match modal::modes(params, true) {

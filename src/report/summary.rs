@@ -148,6 +148,7 @@ mod tests {
             dof: 17,
             contact_loss: [ContactLoss::default(); Wheel::COUNT],
             step_peaks: vec![None],
+            unsampled: Vec::new(),
             warnings: Vec::new(),
         }
     }

@@ -1,9 +1,11 @@
 //! The output channels of a run: their names (stable, documented in docs/MODEL.md §8), units
-//! and what each samples from the integrator's state, and the sampling itself.
+//! and what each samples from the integrator's state, the selection of the channels a run
+//! stores ([`ChannelSelection`], glob patterns such as `body.*,contact.*`), and the sampling
+//! itself.
 
 use crate::model::track::TrackKind;
 use crate::model::vehicle::{bogie_dof, wheelset_dof, NV};
-use crate::params::Wheel;
+use crate::params::{Params, Wheel};
 use crate::results::Channel;
 use crate::solver::run::Stepper;
 use crate::solver::system::System;
@@ -25,11 +27,148 @@ pub(crate) enum Probe {
     Irregularity(usize),
 }
 
+/// Which output channels a run samples and stores. The others are neither sampled nor
+/// stored; the peaks of the channels tracked at every time step (the car's accelerations and
+/// the contact forces) are kept for all of them, selected or not.
+#[derive(Debug, Clone, Default, PartialEq, Eq)]
+pub enum ChannelSelection {
+    /// Every channel of the run.
+    #[default]
+    All,
+    /// The channels whose names match at least one of these patterns: `*` stands for any
+    /// run of characters (none included), `?` for one character, anything else for itself
+    /// (`body.*`, `contact.w?_left.force`, `wheelset1.accel_z`).
+    Matching(Vec<String>),
+}
+
+/// A channel selection that cannot be used.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum ChannelError {
+    /// The text holds no pattern, or an empty one between commas.
+    #[error("channel selection `{text}`: expected comma-separated channel names or patterns (`*` any characters, `?` one), e.g. `body.*,contact.*`")]
+    Empty {
+        /// The text as given.
+        text: String,
+    },
+    /// A pattern matches no channel of the run.
+    #[error(
+        "channel pattern `{pattern}` matches no channel of this run; its channels are: {available}"
+    )]
+    NoMatch {
+        /// The pattern.
+        pattern: String,
+        /// Every channel name of the run, comma-separated.
+        available: String,
+    },
+}
+
+impl ChannelSelection {
+    /// A selection from comma-separated patterns (blanks around each are ignored), as
+    /// `railvib run --channels` takes them: `body.*,contact.*`. `*` alone selects all.
+    pub fn parse(text: &str) -> Result<ChannelSelection, ChannelError> {
+        let patterns: Vec<String> = text.split(',').map(|p| p.trim().to_string()).collect();
+        if patterns.iter().any(String::is_empty) {
+            return Err(ChannelError::Empty { text: text.into() });
+        }
+        Ok(ChannelSelection::Matching(patterns))
+    }
+
+    /// Exactly the named channels.
+    pub fn names(names: &[&str]) -> ChannelSelection {
+        ChannelSelection::Matching(names.iter().map(|n| n.to_string()).collect())
+    }
+
+    /// This selection and the named channels besides (`All` stays `All`).
+    pub fn with_names(self, names: &[&str]) -> ChannelSelection {
+        match self {
+            ChannelSelection::All => ChannelSelection::All,
+            ChannelSelection::Matching(mut p) => {
+                p.extend(names.iter().map(|n| n.to_string()));
+                ChannelSelection::Matching(p)
+            }
+        }
+    }
+
+    /// Whether the channel `name` is selected.
+    pub fn matches(&self, name: &str) -> bool {
+        match self {
+            ChannelSelection::All => true,
+            ChannelSelection::Matching(p) => p.iter().any(|p| glob(p.as_bytes(), name.as_bytes())),
+        }
+    }
+
+    /// Which of `names` (the channels of a run, [`channel_names`]) are selected, one flag
+    /// each; an error names the first pattern that matches none of them, with the list.
+    pub fn resolve<S: AsRef<str>>(&self, names: &[S]) -> Result<Vec<bool>, ChannelError> {
+        if let ChannelSelection::Matching(patterns) = self {
+            if let Some(p) = patterns.iter().find(|p| {
+                !names
+                    .iter()
+                    .any(|n| glob(p.as_bytes(), n.as_ref().as_bytes()))
+            }) {
+                return Err(ChannelError::NoMatch {
+                    pattern: p.clone(),
+                    available: names
+                        .iter()
+                        .map(AsRef::as_ref)
+                        .collect::<Vec<_>>()
+                        .join(", "),
+                });
+            }
+        }
+        Ok(names.iter().map(|n| self.matches(n.as_ref())).collect())
+    }
+}
+
+/// Whether `name` matches `pattern` (`*` any run of bytes, `?` one byte, the rest itself):
+/// the greedy matcher with one backtrack point, linear in practice for names this short.
+fn glob(pattern: &[u8], name: &[u8]) -> bool {
+    let (mut p, mut n) = (0, 0);
+    let mut star: Option<(usize, usize)> = None;
+    while n < name.len() {
+        match pattern.get(p) {
+            Some(b'*') => {
+                star = Some((p, n));
+                p += 1;
+            }
+            Some(&c) if c == b'?' || c == name[n] => {
+                p += 1;
+                n += 1;
+            }
+            _ => match star {
+                Some((sp, sn)) => {
+                    p = sp + 1;
+                    n = sn + 1;
+                    star = Some((sp, sn + 1));
+                }
+                None => return false,
+            },
+        }
+    }
+    pattern[p..].iter().all(|&c| c == b'*')
+}
+
+/// The names of the channels a run of `params` records ([`crate::solver::simulate`]), in the
+/// order of `channels.csv`.
+pub fn channel_names(params: &Params) -> Vec<String> {
+    channel_list_for(
+        TrackKind::kind_for_params(params),
+        params.vehicle.bogie_pivot_half_distance_m,
+    )
+    .into_iter()
+    .map(|(name, _, _)| name)
+    .collect()
+}
+
 pub(crate) fn channel_list(sys: &System) -> Vec<(String, &'static str, Probe)> {
+    channel_list_for(sys.track.kind, sys.vehicle.bogie_offset_m[0])
+}
+
+/// The channels of a run on a track of `kind` with the bogie pivots at ±`lk` from the centre.
+fn channel_list_for(kind: TrackKind, lk: f64) -> Vec<(String, &'static str, Probe)> {
     const MS2: &str = "m/s²";
     const RS2: &str = "rad/s²";
     let mut c: Vec<(String, &'static str, Probe)> = Vec::new();
-    let lk = sys.vehicle.bogie_offset_m[0];
     c.push(("body.accel_z".into(), MS2, Probe::Accel(0)));
     c.push(("body.accel_roll".into(), RS2, Probe::Accel(1)));
     c.push(("body.accel_pitch".into(), RS2, Probe::Accel(2)));
@@ -81,7 +220,7 @@ pub(crate) fn channel_list(sys: &System) -> Vec<(String, &'static str, Probe)> {
             Probe::Force(w.index()),
         ));
     }
-    if sys.track.kind != TrackKind::Rigid {
+    if kind != TrackKind::Rigid {
         for w in Wheel::ALL {
             let l = w.label();
             c.push((format!("rail.{l}.disp_z"), "m", Probe::RailDisp(w.index())));
@@ -144,5 +283,77 @@ pub(crate) fn record(
             }
         };
         ch.samples.push(val);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn glob_patterns() {
+        // Truth: the rules typed out (`*` any run, none included; `?` one character).
+        for (p, n, m) in [
+            ("body.*", "body.accel_z", true),
+            ("body.*", "body.", true),
+            ("body.*", "bogie1.accel_z", false),
+            ("*", "x", true),
+            ("*.accel_z", "wheelset1.accel_z", true),
+            ("*.accel_z", "wheelset1.accel_zz", false),
+            ("contact.w?_left.force", "contact.w3_left.force", true),
+            ("contact.w?_left.force", "contact.w12_left.force", false),
+            ("*w1*force", "contact.w1_left.force", true),
+            ("a*b*c", "abxbyc", true),
+            ("a*b*c", "abxbycd", false),
+            ("wheelset1.accel_z", "wheelset1.accel_z", true),
+            ("wheelset1.accel_z", "wheelset1.accel_zx", false),
+            ("", "", true),
+            ("?", "", false),
+        ] {
+            assert_eq!(glob(p.as_bytes(), n.as_bytes()), m, "{p} ~ {n}");
+        }
+    }
+
+    #[test]
+    fn selections_parse_resolve_and_refuse() {
+        let names = ["body.accel_z", "body.disp_z", "contact.w1_left.force"];
+        let s = ChannelSelection::parse(" body.accel*, contact.* ").unwrap();
+        assert_eq!(s.resolve(&names).unwrap(), [true, false, true]);
+        assert_eq!(
+            ChannelSelection::All.resolve(&names).unwrap(),
+            [true, true, true]
+        );
+        assert!(matches!(
+            ChannelSelection::parse("body.*,,contact.*"),
+            Err(ChannelError::Empty { .. })
+        ));
+        assert!(ChannelSelection::parse("").is_err());
+        let e = ChannelSelection::parse("body.*,rail.*")
+            .unwrap()
+            .resolve(&names)
+            .unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "channel pattern `rail.*` matches no channel of this run; its channels are: \
+             body.accel_z, body.disp_z, contact.w1_left.force"
+        );
+        let more = ChannelSelection::names(&["body.disp_z"]).with_names(&["body.accel_z"]);
+        assert_eq!(more.resolve(&names).unwrap(), [true, true, false]);
+    }
+
+    #[test]
+    fn the_names_follow_the_track() {
+        // Truth: docs/MODEL.md §8: rail, sleeper and ballast channels exist on a flexible
+        // track only; the irregularity channels close the list.
+        let mut p = Params::default();
+        let fe = channel_names(&p);
+        assert_eq!(fe[0], "body.accel_z");
+        assert!(fe.iter().any(|n| n == "rail.w4_right.accel_z"));
+        assert_eq!(
+            fe.last().map(String::as_str),
+            Some("irregularity.w1_right.disp_z")
+        );
+        p.track.rail_model = crate::params::RailModel::Local;
+        assert_eq!(channel_names(&p), fe);
     }
 }

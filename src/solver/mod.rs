@@ -11,7 +11,8 @@ pub mod stability;
 pub mod statics;
 pub mod system;
 
-pub use run::{simulate, simulate_system};
+pub use channels::{channel_names, ChannelError, ChannelSelection};
+pub use run::{simulate, simulate_selected, simulate_system, simulate_system_selected};
 
 use crate::model::excitation::{ExcitationError, Excitations};
 use crate::model::track::TrackKind;
@@ -89,6 +90,9 @@ pub enum EngineError {
         /// What went wrong.
         reason: String,
     },
+    /// The channel selection names no channel of the run.
+    #[error("{0}")]
+    Channels(ChannelError),
     /// The run was cancelled by its caller.
     #[error("cancelled at t = {time_s:.4} s")]
     Cancelled {

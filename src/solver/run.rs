@@ -16,8 +16,8 @@ use crate::model::excitation::Excitations;
 use crate::model::track::TrackKind;
 use crate::model::vehicle::{bogie_dof, wheelset_dof, NV, NWHEELS};
 use crate::params::Params;
-use crate::results::{Channel, ContactLoss, Peak, RunResult, StaticDeflection};
-use crate::solver::channels::{channel_list, record, Probe};
+use crate::results::{Channel, ContactLoss, Peak, RunResult, StaticDeflection, UnsampledChannel};
+use crate::solver::channels::{channel_list, channel_names, record, ChannelSelection, Probe};
 use crate::solver::statics::solve_static;
 use crate::solver::system::{ContactState, System};
 use crate::solver::EngineError;
@@ -37,10 +37,25 @@ pub fn simulate(
     params: &Params,
     progress: &mut dyn FnMut(f64) -> bool,
 ) -> Result<RunResult, EngineError> {
+    simulate_selected(params, &ChannelSelection::All, progress)
+}
+
+/// [`simulate`] storing only the selected channels ([`RunResult::channels`]); the others
+/// are neither sampled nor stored, and those tracked at every time step keep their peaks
+/// ([`RunResult::unsampled`]). A pattern that matches no channel of the run is refused
+/// before anything is built ([`EngineError::Channels`]).
+pub fn simulate_selected(
+    params: &Params,
+    channels: &ChannelSelection,
+    progress: &mut dyn FnMut(f64) -> bool,
+) -> Result<RunResult, EngineError> {
     params.validate().map_err(EngineError::Invalid)?;
+    channels
+        .resolve(&channel_names(params))
+        .map_err(EngineError::Channels)?;
     let ex = Excitations::from_params(params).map_err(EngineError::Excitation)?;
     let sys = System::new(params, TrackKind::kind_for_params(params), ex);
-    simulate_system(&sys, progress)
+    simulate_system_selected(&sys, channels, progress)
 }
 
 /// The integrator state: positions, velocities, accelerations (current and previous), the
@@ -197,6 +212,15 @@ pub fn simulate_system(
     sys: &System,
     progress: &mut dyn FnMut(f64) -> bool,
 ) -> Result<RunResult, EngineError> {
+    simulate_system_selected(sys, &ChannelSelection::All, progress)
+}
+
+/// [`simulate_system`] storing only the selected channels (see [`simulate_selected`]).
+pub fn simulate_system_selected(
+    sys: &System,
+    selection: &ChannelSelection,
+    progress: &mut dyn FnMut(f64) -> bool,
+) -> Result<RunResult, EngineError> {
     let sim = &sys.params.simulation;
     let dt = sim.time_step_s;
     let limit = crate::solver::stability::stable_time_step(sys);
@@ -214,7 +238,14 @@ pub fn simulate_system(
         .convected_velocity(&st.x[NV..], sys.speed, &mut v0[NV..]);
     let mut s = Stepper::new(sys, st.x.clone(), v0, dt);
 
-    let probes = channel_list(sys);
+    let all = channel_list(sys);
+    let names: Vec<&str> = all.iter().map(|(name, _, _)| name.as_str()).collect();
+    let wanted = selection.resolve(&names).map_err(EngineError::Channels)?;
+    let probes: Vec<_> = all
+        .iter()
+        .zip(&wanted)
+        .filter_map(|(p, w)| w.then(|| p.clone()))
+        .collect();
     let mut channels: Vec<Channel> = probes
         .iter()
         .map(|(name, unit, _)| Channel {
@@ -230,8 +261,10 @@ pub fn simulate_system(
     // Channels whose peak is tracked at every step, not only at the output samples: the
     // impact lasts about a millisecond, so a 5 kHz output alone would miss its top by a few %.
     // Each as a linear form c0·src[i0] + c1·src[i1] of src = [a(0..17), P(0..8)], so that the
-    // per-step loop has no match and no branch but the comparison.
-    let mut fast: Vec<FastPeak> = probes
+    // per-step loop has no match and no branch but the comparison. Selected or not (`ch`
+    // indexes `all`), from the state at t = 0 on, so that a peak is the same whether the
+    // channel is sampled or not.
+    let mut fast: Vec<FastPeak> = all
         .iter()
         .enumerate()
         .filter_map(|(ch, (_, _, pr))| {
@@ -253,6 +286,11 @@ pub fn simulate_system(
         })
         .collect();
     let mut src = [0.0; NV + NWHEELS];
+    src[..NV].copy_from_slice(&s.a[..NV]);
+    src[NV..].copy_from_slice(&s.contact.force);
+    for f in fast.iter_mut() {
+        f.max_abs = (f.c0 * src[f.i0] + f.c1 * src[f.i1]).abs();
+    }
     record(sys, &probes, &mut channels, &s, 0.0);
     time_s.push(0.0);
     for step in 1..=nsteps {
@@ -287,13 +325,7 @@ pub fn simulate_system(
             return Err(EngineError::Cancelled { time_s: t });
         }
     }
-    let mut step_peaks: Vec<Option<Peak>> = vec![None; probes.len()];
-    for f in &fast {
-        step_peaks[f.ch] = Some(Peak {
-            max_abs: f.max_abs,
-            time_s: f.time_s,
-        });
-    }
+    let (step_peaks, unsampled) = every_step_peaks(&all, &wanted, &fast);
     Ok(RunResult {
         time_s,
         channels,
@@ -304,8 +336,39 @@ pub fn simulate_system(
         dof: n,
         contact_loss: loss,
         step_peaks,
+        unsampled,
         warnings: crate::model::warnings(&sys.params),
     })
+}
+
+/// The every-step peaks: per sampled channel (in the order of the samples) its peak where it
+/// is tracked, and the tracked channels that were not sampled with theirs.
+fn every_step_peaks(
+    all: &[(String, &'static str, Probe)],
+    wanted: &[bool],
+    fast: &[FastPeak],
+) -> (Vec<Option<Peak>>, Vec<UnsampledChannel>) {
+    let mut peaks: Vec<Option<Peak>> = vec![None; all.len()];
+    for f in fast {
+        peaks[f.ch] = Some(Peak {
+            max_abs: f.max_abs,
+            time_s: f.time_s,
+        });
+    }
+    let mut step_peaks = Vec::new();
+    let mut unsampled = Vec::new();
+    for (((name, unit, _), w), peak) in all.iter().zip(wanted).zip(peaks) {
+        match (w, peak) {
+            (true, p) => step_peaks.push(p),
+            (false, Some(peak)) => unsampled.push(UnsampledChannel {
+                name: name.clone(),
+                unit,
+                peak,
+            }),
+            (false, None) => {}
+        }
+    }
+    (step_peaks, unsampled)
 }
 
 /// The suspension's static compression from the equilibrium coordinates (z down): body minus

@@ -42,7 +42,9 @@ pub use limits::{
     DEFAULT_SPERLING_LIMIT,
 };
 pub use result::{SweepResult, FORMAT_VERSION};
-pub use row::{evaluated_wheels, row_from_report, row_from_result, Metrics, SpeedRow};
+pub use row::{
+    evaluated_wheels, row_channels, row_from_report, row_from_result, Metrics, SpeedRow,
+};
 pub use run::{
     assemble, params_at, run_job, run_jobs, run_speed, run_speed_with_progress, run_sweep,
     sweep_warnings, validate_sweep, SweepEvent,

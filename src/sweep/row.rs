@@ -5,6 +5,7 @@ use super::error::SweepError;
 use crate::params::{Params, Wheel};
 use crate::report::{ReportOptions, RunReport};
 use crate::results::RunResult;
+use crate::solver::ChannelSelection;
 use serde::{Deserialize, Serialize};
 
 /// The quantities of one run (or their mean or maximum over the seeds of a speed).
@@ -148,6 +149,13 @@ fn peak_abs(r: &RunReport, name: &str) -> Result<f64, SweepError> {
     r.peak(name)
         .map(|p| p.max_abs)
         .ok_or_else(|| SweepError::MissingChannel(name.to_string()))
+}
+
+/// The channels a sweep's run stores: `body.accel_z`, for its Sperling index. Every other
+/// quantity of a row is an every-step peak (contact forces, accelerations of the wheelsets,
+/// bogies and body) or the contact loss, which the engine tracks without storing samples.
+pub fn row_channels() -> ChannelSelection {
+    ChannelSelection::names(&["body.accel_z"])
 }
 
 /// The report options of a sweep's run: peaks over the whole record, 5 s Sperling windows

@@ -7,10 +7,10 @@ use super::error::SweepError;
 use super::grid::{Job, SweepGrid};
 use super::limits::Limits;
 use super::result::SweepResult;
-use super::row::{row_from_result, SpeedRow};
+use super::row::{row_channels, row_from_result, SpeedRow};
 use crate::jobs::{self, Event, Stopped};
 use crate::params::{IrregularityKind, ParamError, Params, Violation};
-use crate::solver::simulate;
+use crate::solver::simulate_selected;
 use crate::validation::Validate;
 use std::time::Instant;
 
@@ -24,8 +24,8 @@ pub fn params_at(params: &Params, speed_km_per_h: f64, seed: Option<u64>) -> Par
     p
 }
 
-/// Runs one speed (and seed) and reduces it to its row. Pure and single-threaded: what a
-/// browser worker calls per speed. `progress` receives the simulated fraction (0–1) and may
+/// Runs one speed (and seed) and reduces it to its row, storing only the samples the row
+/// needs ([`row_channels`]). Pure and single-threaded: what a browser worker calls per speed. `progress` receives the simulated fraction (0–1) and may
 /// return `false` to cancel.
 pub fn run_speed_with_progress(
     params: &Params,
@@ -34,7 +34,7 @@ pub fn run_speed_with_progress(
     progress: &mut dyn FnMut(f64) -> bool,
 ) -> Result<SpeedRow, SweepError> {
     let p = params_at(params, speed_km_per_h, seed);
-    let r = simulate(&p, progress).map_err(|source| SweepError::Run {
+    let r = simulate_selected(&p, &row_channels(), progress).map_err(|source| SweepError::Run {
         speed_km_per_h,
         seed,
         source,

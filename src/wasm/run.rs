@@ -2,8 +2,8 @@
 //! channels to JS as `Float64Array`s (transferable buffers) beside the summary JSON.
 
 use super::{hook, to_js, valid_params, with_js_progress};
-use crate::report::{compare_digests, ReportOptions, RunDigest, RunReport};
-use crate::solver::simulate;
+use crate::report::{compare_digests, ReportOptions, RunDigest, RunReport, BODY_CHANNELS};
+use crate::solver::{simulate_selected, ChannelSelection};
 use js_sys::{Array, Float64Array, Object, Reflect};
 use wasm_bindgen::prelude::*;
 
@@ -26,10 +26,48 @@ fn set(obj: &Object, key: &str, value: &JsValue) -> Result<(), JsError> {
 #[wasm_bindgen]
 pub fn run(params: JsValue, progress: &js_sys::Function) -> Result<JsValue, JsError> {
     hook();
+    run_channels(params, &ChannelSelection::All, progress)
+}
+
+/// [`run`] sampling and returning only the channels that `channels` selects: comma-separated
+/// names or patterns (`*` any characters, `?` one), as `railvib run --channels` takes them,
+/// e.g. `"body.*,contact.*"`. `names`, `units` and `samples` then hold those channels alone,
+/// in the run's order; `summary`/`summary_json` are `railvib run --channels`'s: the peaks of
+/// the selected channels and of every channel tracked at every time step, the ride of the
+/// body (its three channels are sampled for it besides the selection). Fails, before the
+/// run, with the list of the run's channels when a pattern matches none of them.
+#[wasm_bindgen(js_name = runSelected)]
+pub fn run_selected(
+    params: JsValue,
+    channels: &str,
+    progress: &js_sys::Function,
+) -> Result<JsValue, JsError> {
+    hook();
+    let selection = ChannelSelection::parse(channels).map_err(|e| JsError::new(&e.to_string()))?;
+    run_channels(params, &selection, progress)
+}
+
+/// The names of the channels a run of `params` records, in the order of `channels.csv`
+/// (what [`run_selected`]'s patterns choose from).
+#[wasm_bindgen(js_name = channelNames)]
+pub fn channel_names(params: JsValue) -> Result<Vec<String>, JsError> {
+    hook();
     let p = valid_params(params)?;
+    Ok(crate::solver::channel_names(&p))
+}
+
+fn run_channels(
+    params: JsValue,
+    selection: &ChannelSelection,
+    progress: &js_sys::Function,
+) -> Result<JsValue, JsError> {
+    let p = valid_params(params)?;
+    let sampled = selection.clone().with_names(&BODY_CHANNELS);
     let now = || js_sys::Date::now();
     let start = now();
-    let result = with_js_progress(progress, |on_progress| simulate(&p, on_progress))?;
+    let result = with_js_progress(progress, |on_progress| {
+        simulate_selected(&p, &sampled, on_progress)
+    })?;
     let result = result.map_err(|e| JsError::new(&e.to_string()))?;
     let run_time_s = (now() - start) / 1e3;
 
@@ -45,7 +83,11 @@ pub fn run(params: JsValue, progress: &js_sys::Function) -> Result<JsValue, JsEr
     let names = Array::new();
     let units = Array::new();
     let samples = Array::new();
-    for c in &result.channels {
+    for c in result
+        .channels
+        .iter()
+        .filter(|c| selection.matches(&c.name))
+    {
         names.push(&JsValue::from_str(&c.name));
         units.push(&JsValue::from_str(c.unit));
         samples.push(&Float64Array::from(&c.samples[..]).into());

@@ -57,6 +57,12 @@ pub enum Command {
         /// Output directory (created if missing).
         #[arg(long)]
         out: PathBuf,
+        /// Only these channels in channels.csv, neither sampled nor stored otherwise:
+        /// comma-separated names or patterns (`*` any characters, `?` one), e.g.
+        /// `body.*,contact.*`. summary.json keeps the peaks of every channel tracked at every
+        /// time step and the ride of the body [default: every channel].
+        #[arg(long, value_name = "PATTERNS")]
+        channels: Option<String>,
     },
     /// Write the rail irregularity profiles the parameters generate, as CSV `x_m,left_m,right_m`.
     Irregularity {

@@ -2,18 +2,30 @@
 
 use super::args::ParamArgs;
 use super::failure::{io_fail, load_params, print_warnings, tenths, write_file, Failure};
-use railvib::report::{write_run_csv, ReportOptions, RunReport};
+use railvib::report::{write_channels_csv, ReportOptions, RunReport, BODY_CHANNELS};
+use railvib::solver::{channel_names, ChannelError, ChannelSelection};
 use std::fs;
 use std::io::{BufWriter, Write};
 use std::path::Path;
 use std::time::Instant;
 
-pub fn run(p: &ParamArgs, out: &Path) -> Result<(), Failure> {
+pub fn run(p: &ParamArgs, out: &Path, channels: Option<&str>) -> Result<(), Failure> {
     let params = load_params(p)?;
+    let selection = match channels {
+        Some(text) => ChannelSelection::parse(text).map_err(channel_failure)?,
+        None => ChannelSelection::All,
+    };
+    // Refused before the run (exit 2) with the list of the run's channels.
+    selection
+        .resolve(&channel_names(&params))
+        .map_err(channel_failure)?;
     print_warnings(&railvib::model::warnings(&params));
     let start = Instant::now();
     let mut progress = tenths("railvib", " simulated");
-    let result = railvib::solver::simulate(&params, &mut progress)?;
+    // The body channels are sampled besides the selection for the report's ride (Sperling,
+    // EN 12299); channels.csv holds the selection alone.
+    let sampled = selection.clone().with_names(&BODY_CHANNELS);
+    let result = railvib::solver::simulate_selected(&params, &sampled, &mut progress)?;
     let run_time = start.elapsed().as_secs_f64();
     let mut report = RunReport::build(&params, &result, &ReportOptions::default());
     report.run_time_s = Some(run_time);
@@ -22,7 +34,13 @@ pub fn run(p: &ParamArgs, out: &Path) -> Result<(), Failure> {
     let csv = out.join("channels.csv");
     let file = fs::File::create(&csv).map_err(|e| io_fail("create", &csv, e))?;
     let mut w = BufWriter::new(file);
-    write_run_csv(&mut w, &result)
+    let columns: Vec<(&str, &[f64])> = result
+        .channels
+        .iter()
+        .filter(|c| selection.matches(&c.name))
+        .map(|c| (c.name.as_str(), c.samples.as_slice()))
+        .collect();
+    write_channels_csv(&mut w, &result.time_s, &columns)
         .and_then(|_| w.flush())
         .map_err(|e| io_fail("write", &csv, e))?;
     eprintln!(
@@ -35,6 +53,14 @@ pub fn run(p: &ParamArgs, out: &Path) -> Result<(), Failure> {
         csv.display()
     );
     Ok(())
+}
+
+/// A channel selection that cannot be used is invalid input (exit 2).
+fn channel_failure(e: ChannelError) -> Failure {
+    Failure {
+        code: 2,
+        message: format!("--channels: {e}"),
+    }
 }
 
 pub fn modes(p: &ParamArgs, rigid: bool) -> Result<(), Failure> {

@@ -27,7 +27,7 @@ impl From<ParamError> for Failure {
 
 impl From<EngineError> for Failure {
     fn from(e: EngineError) -> Self {
-        let code = if matches!(e, EngineError::Invalid(_)) {
+        let code = if matches!(e, EngineError::Invalid(_) | EngineError::Channels(_)) {
             2
         } else {
             1

@@ -34,7 +34,7 @@ pub fn main() -> ExitCode {
             );
             Ok(())
         }
-        Command::Run { p, out } => run(&p, &out),
+        Command::Run { p, out, channels } => run(&p, &out, channels.as_deref()),
         Command::Modes { p, rigid_track } => modes(&p, rigid_track),
         Command::Study {
             out,
