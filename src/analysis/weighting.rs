@@ -2,11 +2,13 @@
 //! functions of ISO 8041 / ISO 2631-4 and their application to a sampled signal in the
 //! frequency domain. Conventions are in `docs/ANALYSIS.md`.
 
+use std::cell::RefCell;
 use std::f64::consts::PI;
 use std::str::FromStr;
+use std::sync::Arc;
 
 use realfft::num_complex::Complex;
-use realfft::RealFftPlanner;
+use realfft::{ComplexToReal, RealFftPlanner, RealToComplex};
 use serde::{Deserialize, Serialize};
 
 use super::error::{check_positive, check_values, AnalysisError};
@@ -146,9 +148,7 @@ pub fn apply_weighting(
     check_positive("fs_hz", fs_hz)?;
     let n = values.len();
     let m = 2 * n;
-    let mut planner = RealFftPlanner::<f64>::new();
-    let r2c = planner.plan_fft_forward(m);
-    let c2r = planner.plan_fft_inverse(m);
+    let (r2c, c2r) = plans(m);
     let mean = values.iter().sum::<f64>() / n as f64;
     let mut buf = r2c.make_input_vec();
     for (b, v) in buf.iter_mut().zip(values) {
@@ -166,6 +166,35 @@ pub fn apply_weighting(
     c2r.process(&mut spec, &mut buf)?;
     buf.truncate(n);
     Ok(buf)
+}
+
+/// The forward and inverse real FFT of length `m`.
+type Plans = (Arc<dyn RealToComplex<f64>>, Arc<dyn ComplexToReal<f64>>);
+
+thread_local! {
+    /// The plans of the last length this thread transformed: a run's report weights several
+    /// body channels, each several times, and a sweep's runs on one thread share one duration,
+    /// all at one length, so the plan (its twiddle factors: a third of the instructions of the
+    /// reference case's report) is made once instead of at every call. One length only, so
+    /// that a long-lived worker keeps no plans of former runs. A plan does not depend on who
+    /// made it: the numbers are the same.
+    static LAST_PLANS: RefCell<Option<(usize, Plans)>> = const { RefCell::new(None) };
+}
+
+/// The plans of length `m`, from this thread's last ones if they have that length.
+fn plans(m: usize) -> Plans {
+    LAST_PLANS.with(|last| {
+        let mut last = last.borrow_mut();
+        match &*last {
+            Some((len, p)) if *len == m => p.clone(),
+            _ => {
+                let mut planner = RealFftPlanner::<f64>::new();
+                let p = (planner.plan_fft_forward(m), planner.plan_fft_inverse(m));
+                *last = Some((m, p.clone()));
+                p
+            }
+        }
+    })
 }
 
 #[cfg(test)]
@@ -307,5 +336,45 @@ mod tests {
         let ratio = |f: f64| Weighting::Wb.magnitude(f) / Weighting::WbIso.magnitude(f);
         assert!((ratio(16.0) - 1.13).abs() < 0.01, "{}", ratio(16.0));
         assert!((ratio(4.0) - 0.924).abs() < 0.01, "{}", ratio(4.0));
+    }
+
+    /// The plans kept from the last call change no number: a weighting after one of another
+    /// length (the plans replaced) and a repeated one (the plans reused) give the bits of the
+    /// same weighting computed with plans made afresh, in-line here.
+    #[test]
+    fn kept_plans_give_the_same_bits_as_fresh_ones() {
+        let signal = |n: usize| -> Vec<f64> {
+            (0..n)
+                .map(|i| (0.37 * i as f64).sin() + 0.1 * (2.9 * i as f64).cos())
+                .collect()
+        };
+        let fresh = |x: &[f64], fs: f64| -> Vec<f64> {
+            let (n, m) = (x.len(), 2 * x.len());
+            let mut planner = RealFftPlanner::<f64>::new();
+            let (r2c, c2r) = (planner.plan_fft_forward(m), planner.plan_fft_inverse(m));
+            let mean = x.iter().sum::<f64>() / n as f64;
+            let mut buf = r2c.make_input_vec();
+            for (b, v) in buf.iter_mut().zip(x) {
+                *b = v - mean;
+            }
+            let mut spec = r2c.make_output_vec();
+            r2c.process(&mut buf, &mut spec).unwrap();
+            let last = spec.len() - 1;
+            for (k, s) in spec.iter_mut().enumerate() {
+                *s *= Weighting::Wb.response(k as f64 * fs / m as f64) / m as f64;
+                if k == 0 || k == last {
+                    s.im = 0.0;
+                }
+            }
+            c2r.process(&mut spec, &mut buf).unwrap();
+            buf.truncate(n);
+            buf
+        };
+        let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+        let (a, b) = (signal(3000), signal(1234));
+        for x in [&a, &a, &b, &a, &b, &b] {
+            let y = apply_weighting(x, 200.0, Weighting::Wb).unwrap();
+            assert_eq!(bits(&y), bits(&fresh(x, 200.0)));
+        }
     }
 }

@@ -27,22 +27,32 @@ pub fn run(p: &ParamArgs, out: &Path, channels: Option<&str>) -> Result<(), Fail
     let sampled = selection.clone().with_names(&BODY_CHANNELS);
     let result = railvib::solver::simulate_selected(&params, &sampled, &mut progress)?;
     let run_time = start.elapsed().as_secs_f64();
-    let mut report = RunReport::build(&params, &result, &ReportOptions::default());
-    report.run_time_s = Some(run_time);
     fs::create_dir_all(out).map_err(|e| io_fail("create", out, e))?;
-    write_file(&out.join("summary.json"), &report.summary_json())?;
     let csv = out.join("channels.csv");
     let file = fs::File::create(&csv).map_err(|e| io_fail("create", &csv, e))?;
-    let mut w = BufWriter::new(file);
     let columns: Vec<(&str, &[f64])> = result
         .channels
         .iter()
         .filter(|c| selection.matches(&c.name))
         .map(|c| (c.name.as_str(), c.samples.as_slice()))
         .collect();
-    write_channels_csv(&mut w, &result.time_s, &columns)
-        .and_then(|_| w.flush())
-        .map_err(|e| io_fail("write", &csv, e))?;
+    // channels.csv is written on a second thread while this one builds the report (the ride's
+    // weighted spectra) and writes summary.json: the two take similar times.
+    let (summary, written) = std::thread::scope(|s| {
+        let writer = s.spawn(|| {
+            let mut w = BufWriter::new(file);
+            write_channels_csv(&mut w, &result.time_s, &columns).and_then(|_| w.flush())
+        });
+        let mut report = RunReport::build(&params, &result, &ReportOptions::default());
+        report.run_time_s = Some(run_time);
+        let summary = write_file(&out.join("summary.json"), &report.summary_json());
+        let written = writer
+            .join()
+            .unwrap_or_else(|panic| std::panic::resume_unwind(panic));
+        (summary, written)
+    });
+    summary?;
+    written.map_err(|e| io_fail("write", &csv, e))?;
     eprintln!(
         "railvib: {} steps of {} s, {} DOF, {:.2} s; wrote {} and {}",
         result.steps,
