@@ -7,7 +7,8 @@
 #   BINS="old/railvib target/release/railvib" bash pkg-scripts/bench-run.sh   side by side
 #   CHANNELS='body.*' bash pkg-scripts/bench-run.sh     with `--channels 'body.*'`
 # Prints one line per binary and rail: best wall, best engine, their ratio (goal <= 1.15 on
-# fe, <= 1.5 on local) and the size of channels.csv.
+# fe, <= 1.5 on local), the least time outside the engine (wall - engine of one run: start-up,
+# report, files; less sensitive to the load than either) and the size of channels.csv.
 set -euo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/env.sh"
 cd "$RAILVIB_ROOT"
@@ -21,7 +22,7 @@ trap 'rm -rf "$OUT"' EXIT
 extra=()
 [ -n "${CHANNELS:-}" ] && extra=(--channels "$CHANNELS")
 
-declare -A wall engine size
+declare -A wall engine rest size
 for rail in fe local; do
     for _ in $(seq 1 "$RUNS"); do
         i=0
@@ -41,6 +42,10 @@ for rail in fe local; do
             if [ -z "${engine[$key]:-}" ] || [ "$(echo "$e < ${engine[$key]}" | bc)" = 1 ]; then
                 engine[$key]=$e
             fi
+            r=$(echo "$w - $e" | bc)
+            if [ -z "${rest[$key]:-}" ] || [ "$(echo "$r < ${rest[$key]}" | bc)" = 1 ]; then
+                rest[$key]=$r
+            fi
             size[$key]=$(stat -c %s "$dir/channels.csv")
             i=$((i + 1))
         done
@@ -50,9 +55,9 @@ for rail in fe local; do
     i=0
     for bin in $BINS; do
         key="$i-$rail"
-        printf 'run %s %s: best wall %.3f s, best engine %.3f s, wall/engine %.2f, channels.csv %.1f MB (best of %s)\n' \
+        printf 'run %s %s: best wall %.3f s, best engine %.3f s, wall/engine %.2f, outside the engine %.3f s, channels.csv %.1f MB (best of %s)\n' \
             "$rail" "$bin" "${wall[$key]}" "${engine[$key]}" \
-            "$(echo "${wall[$key]} / ${engine[$key]}" | bc -l)" \
+            "$(echo "${wall[$key]} / ${engine[$key]}" | bc -l)" "${rest[$key]}" \
             "$(echo "${size[$key]} / 1000000" | bc -l)" "$RUNS"
         i=$((i + 1))
     done
