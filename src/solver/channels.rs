@@ -168,7 +168,7 @@ pub(crate) fn channel_list(sys: &System) -> Vec<(String, &'static str, Probe)> {
 fn channel_list_for(kind: TrackKind, lk: f64) -> Vec<(String, &'static str, Probe)> {
     const MS2: &str = "m/s²";
     const RS2: &str = "rad/s²";
-    let mut c: Vec<(String, &'static str, Probe)> = Vec::new();
+    let mut c: Vec<(String, &'static str, Probe)> = Vec::with_capacity(96);
     c.push(("body.accel_z".into(), MS2, Probe::Accel(0)));
     c.push(("body.accel_roll".into(), RS2, Probe::Accel(1)));
     c.push(("body.accel_pitch".into(), RS2, Probe::Accel(2)));

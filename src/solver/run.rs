@@ -244,7 +244,8 @@ pub fn simulate_system_selected(
     let probes: Vec<_> = all
         .iter()
         .zip(&wanted)
-        .filter_map(|(p, w)| w.then(|| p.clone()))
+        .filter(|(_, w)| **w)
+        .map(|(p, _)| p.clone())
         .collect();
     let mut channels: Vec<Channel> = probes
         .iter()
