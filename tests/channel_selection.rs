@@ -9,7 +9,8 @@ use railvib::params::{IrregularityKind, Params};
 use railvib::report::{write_run_csv, ReportOptions, RunReport};
 use railvib::results::RunResult;
 use railvib::solver::{
-    channel_names, simulate, simulate_selected, ChannelError, ChannelSelection, EngineError,
+    channel_names, simulate, simulate_selected, simulate_streaming, ChannelError, ChannelSelection,
+    EngineError,
 };
 use railvib::sweep::{row_from_result, run_speed};
 use std::process::Command;
@@ -137,6 +138,71 @@ fn channels_csv_of_a_run_reads_back_bit_identical() {
         rows += 1;
     }
     assert_eq!(rows, r.time_s.len());
+}
+
+/// Truth: the run's result. The samples handed out while the run goes on are, at every
+/// hand-over, the first samples of the finished run, bit for bit, growing to all of them at
+/// the last; and the result is the one `simulate_selected` gives.
+#[test]
+fn the_samples_handed_out_during_a_run_are_those_of_its_result() {
+    let p = reference();
+    let sel = ChannelSelection::parse("body.*,contact.*").unwrap();
+    let mut seen: Vec<(Vec<f64>, Vec<Vec<f64>>)> = Vec::new();
+    let r = simulate_streaming(&p, &sel, &mut |_| true, &mut |t, c| {
+        seen.push((t.to_vec(), c.iter().map(|c| c.samples.clone()).collect()))
+    })
+    .unwrap();
+    let plain = simulate_selected(&p, &sel, &mut |_| true).unwrap();
+    let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+    assert_eq!(bits(&r.time_s), bits(&plain.time_s));
+    for (a, b) in r.channels.iter().zip(&plain.channels) {
+        assert_eq!((&a.name, bits(&a.samples)), (&b.name, bits(&b.samples)));
+    }
+    assert!(seen.len() > 100, "{} hand-overs", seen.len());
+    let mut before = 0;
+    for (t, cs) in &seen {
+        assert!(t.len() >= before);
+        before = t.len();
+        assert_eq!(bits(t), bits(&r.time_s[..t.len()]));
+        assert_eq!(cs.len(), r.channels.len());
+        for (s, c) in cs.iter().zip(&r.channels) {
+            assert_eq!(bits(s), bits(&c.samples[..t.len()]), "{}", c.name);
+        }
+    }
+    assert_eq!(
+        before,
+        r.time_s.len(),
+        "the last hand-over has every sample"
+    );
+}
+
+/// Truth: the library's writer of a whole run. `railvib run` writes channels.csv while the
+/// run goes on; the file is the text `write_run_csv` makes of the finished run.
+#[test]
+fn run_writes_during_the_run_the_text_of_the_whole_run() {
+    let dir = tmp("streamed");
+    let mut p = reference();
+    p.simulation.duration_s = 0.2;
+    let out = railvib()
+        .args(["run", "--out"])
+        .arg(&dir)
+        .args(["--set", "irregularity.kind=german-low"])
+        .args(["--set", "simulation.duration_s=0.2"])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let mut expected = Vec::new();
+    write_run_csv(&mut expected, &full(&p)).unwrap();
+    let written = std::fs::read(dir.join("channels.csv")).unwrap();
+    assert!(
+        written == expected,
+        "channels.csv differs from write_run_csv"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
 }
 
 fn railvib() -> Command {

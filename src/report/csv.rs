@@ -50,6 +50,45 @@ pub fn write_channels_csv<W: Write>(
     out.write_all(&line)
 }
 
+/// Writes the header line of channels.csv: `time_s` and the column names (the table of
+/// [`write_channels_csv`] in parts, for a writer fed while the run goes on).
+pub fn write_csv_header<W: Write>(out: &mut W, names: &[&str]) -> io::Result<()> {
+    let mut line = Vec::with_capacity(32 * (names.len() + 1));
+    line.extend_from_slice(b"time_s");
+    for name in names {
+        line.push(b',');
+        line.extend_from_slice(name.as_bytes());
+    }
+    line.push(b'\n');
+    out.write_all(&line)
+}
+
+/// Writes lines of channels.csv from `rows`, row by row `width` numbers (the time first), in
+/// the text of [`write_channels_csv`]. A last row shorter than `width` is refused.
+pub fn write_csv_rows<W: Write>(out: &mut W, rows: &[f64], width: usize) -> io::Result<()> {
+    if width == 0 || rows.len() % width != 0 {
+        return Err(io::Error::new(
+            io::ErrorKind::InvalidInput,
+            format!("{} numbers are no whole rows of {width}", rows.len()),
+        ));
+    }
+    let mut line = Vec::with_capacity(CHUNK + 32 * width);
+    let mut number = zmij::Buffer::new();
+    for row in rows.chunks_exact(width) {
+        line.extend_from_slice(number.format(row[0]).as_bytes());
+        for v in &row[1..] {
+            line.push(b',');
+            line.extend_from_slice(number.format(*v).as_bytes());
+        }
+        line.push(b'\n');
+        if line.len() >= CHUNK {
+            out.write_all(&line)?;
+            line.clear();
+        }
+    }
+    out.write_all(&line)
+}
+
 /// Writes every channel of a run.
 pub fn write_run_csv<W: Write>(out: &mut W, r: &RunResult) -> io::Result<()> {
     let columns: Vec<(&str, &[f64])> = r
@@ -88,6 +127,34 @@ mod tests {
              0.00007500000000000001,1.25e-7,-3e+20\n"
         );
         assert!(channels_csv(&[0.0], &[("a", &[1.0, 2.0])]).is_err());
+    }
+
+    /// Truth: [`write_channels_csv`]. The table written in parts (the header, then the rows
+    /// in blocks of uneven lengths) is the same text.
+    #[test]
+    fn the_table_in_parts_is_the_same_text() {
+        let time: Vec<f64> = (0..700).map(|i| i as f64 * 2.5e-5).collect();
+        let a: Vec<f64> = time
+            .iter()
+            .map(|t| ((t * 3.7e4).fract() - 0.5) * 1e-4)
+            .collect();
+        let b: Vec<f64> = time.iter().map(|t| 61573.25 + t * 1e9).collect();
+        let columns = [("a", a.as_slice()), ("b", b.as_slice())];
+        let whole = channels_csv(&time, &columns).unwrap();
+        let mut parts = Vec::new();
+        write_csv_header(&mut parts, &["a", "b"]).unwrap();
+        let mut from = 0;
+        for len in [1, 0, 250, 449] {
+            let rows: Vec<f64> = (from..from + len)
+                .flat_map(|i| [time[i], a[i], b[i]])
+                .collect();
+            write_csv_rows(&mut parts, &rows, 3).unwrap();
+            from += len;
+        }
+        assert_eq!(from, time.len());
+        assert_eq!(String::from_utf8(parts).unwrap(), whole);
+        assert!(write_csv_rows(&mut Vec::new(), &[1.0, 2.0], 3).is_err());
+        assert!(write_csv_rows(&mut Vec::new(), &[], 0).is_err());
     }
 
     /// Truth: the numbers themselves. Every value written reads back (Rust's correctly

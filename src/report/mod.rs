@@ -17,7 +17,7 @@ pub mod ride;
 pub mod summary;
 
 pub use compare::{compare_digests, Comparison, RunDigest};
-pub use csv::{channels_csv, write_channels_csv, write_run_csv};
+pub use csv::{channels_csv, write_channels_csv, write_csv_header, write_csv_rows, write_run_csv};
 pub use ride::{BodyComfort, BodySperling, ComfortBlocks};
 
 use crate::params::{Params, Wheel};

@@ -12,7 +12,10 @@ pub mod statics;
 pub mod system;
 
 pub use channels::{channel_names, ChannelError, ChannelSelection};
-pub use run::{simulate, simulate_selected, simulate_system, simulate_system_selected};
+pub use run::{
+    simulate, simulate_selected, simulate_streaming, simulate_system, simulate_system_selected,
+    SampleSink,
+};
 
 use crate::model::excitation::{ExcitationError, Excitations};
 use crate::model::track::TrackKind;

@@ -58,6 +58,28 @@ pub fn simulate_selected(
     simulate_system_selected(&sys, channels, progress)
 }
 
+/// What [`simulate_streaming`] hands out while it runs: the sample times so far and the
+/// sampled channels, each exactly as long as the times.
+pub type SampleSink<'a> = dyn FnMut(&[f64], &[Channel]) + 'a;
+
+/// [`simulate_selected`] that also hands the samples so far to `samples` at every progress
+/// report (200 times a run) and once at the end, so that a caller can write them out while
+/// the run goes on. The result is the same, bit for bit.
+pub fn simulate_streaming(
+    params: &Params,
+    channels: &ChannelSelection,
+    progress: &mut dyn FnMut(f64) -> bool,
+    samples: &mut SampleSink<'_>,
+) -> Result<RunResult, EngineError> {
+    params.validate().map_err(EngineError::Invalid)?;
+    channels
+        .resolve(&channel_names(params))
+        .map_err(EngineError::Channels)?;
+    let ex = Excitations::from_params(params).map_err(EngineError::Excitation)?;
+    let sys = System::new(params, TrackKind::kind_for_params(params), ex);
+    run_system(&sys, channels, progress, Some(samples))
+}
+
 /// The integrator state: positions, velocities, accelerations (current and previous), the
 /// window position and the contact state. Every buffer is allocated once in [`Stepper::new`].
 pub struct Stepper<'a> {
@@ -221,6 +243,16 @@ pub fn simulate_system_selected(
     selection: &ChannelSelection,
     progress: &mut dyn FnMut(f64) -> bool,
 ) -> Result<RunResult, EngineError> {
+    run_system(sys, selection, progress, None)
+}
+
+/// The time loop of every `simulate_*`, handing the samples to `samples` if given.
+fn run_system(
+    sys: &System,
+    selection: &ChannelSelection,
+    progress: &mut dyn FnMut(f64) -> bool,
+    mut samples: Option<&mut SampleSink<'_>>,
+) -> Result<RunResult, EngineError> {
     let sim = &sys.params.simulation;
     let dt = sim.time_step_s;
     let limit = crate::solver::stability::stable_time_step(sys);
@@ -322,9 +354,17 @@ pub fn simulate_system_selected(
             record(sys, &probes, &mut channels, &s, t);
             time_s.push(t);
         }
-        if step % report_every == 0 && !progress(step as f64 / nsteps as f64) {
-            return Err(EngineError::Cancelled { time_s: t });
+        if step % report_every == 0 {
+            if let Some(sink) = samples.as_mut() {
+                sink(&time_s, &channels);
+            }
+            if !progress(step as f64 / nsteps as f64) {
+                return Err(EngineError::Cancelled { time_s: t });
+            }
         }
+    }
+    if let Some(sink) = samples.as_mut() {
+        sink(&time_s, &channels);
     }
     let (step_peaks, unsampled) = every_step_peaks(&all, &wanted, &fast);
     Ok(RunResult {

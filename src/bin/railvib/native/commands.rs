@@ -2,11 +2,13 @@
 
 use super::args::ParamArgs;
 use super::failure::{io_fail, load_params, print_warnings, tenths, write_file, Failure};
-use railvib::report::{write_channels_csv, ReportOptions, RunReport, BODY_CHANNELS};
+use railvib::report::{write_csv_header, write_csv_rows, ReportOptions, RunReport, BODY_CHANNELS};
+use railvib::results::Channel;
 use railvib::solver::{channel_names, ChannelError, ChannelSelection};
 use std::fs;
 use std::io::{BufWriter, Write};
 use std::path::Path;
+use std::sync::mpsc;
 use std::time::Instant;
 
 pub fn run(p: &ParamArgs, out: &Path, channels: Option<&str>) -> Result<(), Failure> {
@@ -25,34 +27,62 @@ pub fn run(p: &ParamArgs, out: &Path, channels: Option<&str>) -> Result<(), Fail
     // The body channels are sampled besides the selection for the report's ride (Sperling,
     // EN 12299); channels.csv holds the selection alone.
     let sampled = selection.clone().with_names(&BODY_CHANNELS);
-    let result = railvib::solver::simulate_selected(&params, &sampled, &mut progress)?;
-    let run_time = start.elapsed().as_secs_f64();
-    fs::create_dir_all(out).map_err(|e| io_fail("create", out, e))?;
     let csv = out.join("channels.csv");
-    let file = fs::File::create(&csv).map_err(|e| io_fail("create", &csv, e))?;
-    let columns: Vec<(&str, &[f64])> = result
-        .channels
-        .iter()
-        .filter(|c| selection.matches(&c.name))
-        .map(|c| (c.name.as_str(), c.samples.as_slice()))
-        .collect();
-    // channels.csv is written on a second thread while this one builds the report (the ride's
-    // weighted spectra) and writes summary.json: the two take similar times.
-    let (summary, written) = std::thread::scope(|s| {
-        let writer = s.spawn(|| {
-            let mut w = BufWriter::new(file);
-            write_channels_csv(&mut w, &result.time_s, &columns).and_then(|_| w.flush())
+    let existed = out.exists();
+    // channels.csv is written on a second thread while the run goes on: the time loop hands
+    // over the rows sampled since its last report (200 times a run), the writer formats them.
+    // After the run this thread builds the report and writes summary.json while the writer
+    // finishes.
+    let (outcome, written) = std::thread::scope(|scope| {
+        let (tx, rx) = mpsc::channel::<Block>();
+        let writer = scope.spawn(|| write_blocks(out, &csv, rx));
+        let mut sent = 0;
+        let mut columns: Vec<usize> = Vec::new();
+        let mut sink = |time: &[f64], channels: &[Channel]| {
+            if sent == 0 {
+                columns = (0..channels.len())
+                    .filter(|&i| selection.matches(&channels[i].name))
+                    .collect();
+                let names = columns.iter().map(|&i| channels[i].name.clone()).collect();
+                // A send fails only once the writer has stopped on an error, which it returns.
+                let _ = tx.send(Block::Header(names));
+            }
+            let mut rows = Vec::with_capacity((time.len() - sent) * (1 + columns.len()));
+            for (i, t) in time.iter().enumerate().skip(sent) {
+                rows.push(*t);
+                rows.extend(columns.iter().map(|&c| channels[c].samples[i]));
+            }
+            sent = time.len();
+            let _ = tx.send(Block::Rows(rows, 1 + columns.len()));
+        };
+        let result =
+            railvib::solver::simulate_streaming(&params, &sampled, &mut progress, &mut sink);
+        drop(tx);
+        let run_time = start.elapsed().as_secs_f64();
+        let outcome = result.map(|result| {
+            let mut report = RunReport::build(&params, &result, &ReportOptions::default());
+            report.run_time_s = Some(run_time);
+            let summary = write_file(&out.join("summary.json"), &report.summary_json());
+            (result, run_time, summary)
         });
-        let mut report = RunReport::build(&params, &result, &ReportOptions::default());
-        report.run_time_s = Some(run_time);
-        let summary = write_file(&out.join("summary.json"), &report.summary_json());
         let written = writer
             .join()
             .unwrap_or_else(|panic| std::panic::resume_unwind(panic));
-        (summary, written)
+        (outcome, written)
     });
+    let (result, run_time, summary) = match outcome {
+        Ok(done) => done,
+        Err(e) => {
+            // A failed run writes nothing, as before the rows were written during the run.
+            let _ = fs::remove_file(&csv);
+            if !existed {
+                let _ = fs::remove_dir(out);
+            }
+            return Err(e.into());
+        }
+    };
+    written?;
     summary?;
-    written.map_err(|e| io_fail("write", &csv, e))?;
     eprintln!(
         "railvib: {} steps of {} s, {} DOF, {:.2} s; wrote {} and {}",
         result.steps,
@@ -63,6 +93,41 @@ pub fn run(p: &ParamArgs, out: &Path, channels: Option<&str>) -> Result<(), Fail
         csv.display()
     );
     Ok(())
+}
+
+/// What the time loop hands the writer of channels.csv.
+enum Block {
+    /// The names of the columns after `time_s`.
+    Header(Vec<String>),
+    /// Rows of the table, row by row the given number of values (the time first).
+    Rows(Vec<f64>, usize),
+}
+
+/// Writes channels.csv from the blocks as they come (creating `out` and the file with the
+/// header); stops at the first error, which it returns.
+fn write_blocks(out: &Path, csv: &Path, blocks: mpsc::Receiver<Block>) -> Result<(), Failure> {
+    let mut w = None;
+    for block in blocks {
+        match block {
+            Block::Header(names) => {
+                fs::create_dir_all(out).map_err(|e| io_fail("create", out, e))?;
+                let file = fs::File::create(csv).map_err(|e| io_fail("create", csv, e))?;
+                let mut f = BufWriter::new(file);
+                let names: Vec<&str> = names.iter().map(String::as_str).collect();
+                write_csv_header(&mut f, &names).map_err(|e| io_fail("write", csv, e))?;
+                w = Some(f);
+            }
+            Block::Rows(rows, width) => {
+                if let Some(f) = w.as_mut() {
+                    write_csv_rows(f, &rows, width).map_err(|e| io_fail("write", csv, e))?;
+                }
+            }
+        }
+    }
+    match w {
+        Some(mut f) => f.flush().map_err(|e| io_fail("write", csv, e)),
+        None => Ok(()),
+    }
 }
 
 /// A channel selection that cannot be used is invalid input (exit 2).
