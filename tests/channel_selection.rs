@@ -205,6 +205,40 @@ fn run_writes_during_the_run_the_text_of_the_whole_run() {
     let _ = std::fs::remove_dir_all(&dir);
 }
 
+/// Truth: the device that is always full (`/dev/full`, every write fails with ENOSPC).
+/// channels.csv pointing there makes the writer fail at its first block: the run stops at
+/// once instead of running its 10 s to the end, exits non-zero naming the file, and leaves
+/// neither channels.csv nor summary.json.
+#[cfg(target_os = "linux")]
+#[test]
+fn a_writer_that_fails_stops_the_run_and_leaves_no_file() {
+    let dir = tmp("full");
+    std::fs::create_dir_all(&dir).unwrap();
+    std::os::unix::fs::symlink("/dev/full", dir.join("channels.csv")).unwrap();
+    let start = std::time::Instant::now();
+    let out = railvib()
+        .args(["run", "--out"])
+        .arg(&dir)
+        .args(["--set", "irregularity.kind=german-low"])
+        .output()
+        .unwrap();
+    let took = start.elapsed().as_secs_f64();
+    assert_eq!(out.status.code(), Some(1));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("channels.csv") && err.contains("No space left"),
+        "{err}"
+    );
+    assert!(
+        !err.contains("100 % simulated"),
+        "the run was not stopped: {err}"
+    );
+    assert!(std::fs::symlink_metadata(dir.join("channels.csv")).is_err());
+    assert!(!dir.join("summary.json").exists());
+    assert!(took < 30.0, "{took} s");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
 fn railvib() -> Command {
     Command::new(env!("CARGO_BIN_EXE_railvib"))
 }

@@ -8,6 +8,7 @@ use railvib::solver::{channel_names, ChannelError, ChannelSelection};
 use std::fs;
 use std::io::{BufWriter, Write};
 use std::path::Path;
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::mpsc;
 use std::time::Instant;
 
@@ -29,13 +30,31 @@ pub fn run(p: &ParamArgs, out: &Path, channels: Option<&str>) -> Result<(), Fail
     let sampled = selection.clone().with_names(&BODY_CHANNELS);
     let csv = out.join("channels.csv");
     let existed = out.exists();
+    // A failed run leaves no channels.csv (nor the directory, if it made it).
+    let discard = || {
+        let _ = fs::remove_file(&csv);
+        if !existed {
+            let _ = fs::remove_dir(out);
+        }
+    };
+    // The file is made before the run, so that an output that cannot be written fails at once.
+    fs::create_dir_all(out).map_err(|e| io_fail("create", out, e))?;
+    let file = fs::File::create(&csv).map_err(|e| {
+        discard();
+        io_fail("create", &csv, e)
+    })?;
     // channels.csv is written on a second thread while the run goes on: the time loop hands
-    // over the rows sampled since its last report (200 times a run), the writer formats them.
-    // After the run this thread builds the report and writes summary.json while the writer
-    // finishes.
+    // over the rows sampled since its last report (200 times a run), the writer formats them;
+    // a writer that fails stops the run. After the run this thread builds the report and
+    // writes summary.json while the writer finishes.
+    let failed = AtomicBool::new(false);
     let (outcome, written) = std::thread::scope(|scope| {
         let (tx, rx) = mpsc::channel::<Block>();
-        let writer = scope.spawn(|| write_blocks(out, &csv, rx));
+        let writer = scope.spawn(|| {
+            let written = write_blocks(file, &csv, rx);
+            failed.store(written.is_err(), Ordering::Relaxed);
+            written
+        });
         let mut sent = 0;
         let mut columns: Vec<usize> = Vec::new();
         let mut sink = |time: &[f64], channels: &[Channel]| {
@@ -55,6 +74,7 @@ pub fn run(p: &ParamArgs, out: &Path, channels: Option<&str>) -> Result<(), Fail
             sent = time.len();
             let _ = tx.send(Block::Rows(rows, 1 + columns.len()));
         };
+        let mut progress = |f: f64| !failed.load(Ordering::Relaxed) && progress(f);
         let result =
             railvib::solver::simulate_streaming(&params, &sampled, &mut progress, &mut sink);
         drop(tx);
@@ -70,18 +90,18 @@ pub fn run(p: &ParamArgs, out: &Path, channels: Option<&str>) -> Result<(), Fail
             .unwrap_or_else(|panic| std::panic::resume_unwind(panic));
         (outcome, written)
     });
-    let (result, run_time, summary) = match outcome {
-        Ok(done) => done,
-        Err(e) => {
-            // A failed run writes nothing, as before the rows were written during the run.
-            let _ = fs::remove_file(&csv);
-            if !existed {
-                let _ = fs::remove_dir(out);
-            }
+    // The writer's failure first: it is what stopped the run.
+    let (result, run_time, summary) = match (outcome, written) {
+        (Ok(done), Ok(())) => done,
+        (_, Err(e)) => {
+            discard();
+            return Err(e);
+        }
+        (Err(e), Ok(())) => {
+            discard();
             return Err(e.into());
         }
     };
-    written?;
     summary?;
     eprintln!(
         "railvib: {} steps of {} s, {} DOF, {:.2} s; wrote {} and {}",
@@ -103,31 +123,21 @@ enum Block {
     Rows(Vec<f64>, usize),
 }
 
-/// Writes channels.csv from the blocks as they come (creating `out` and the file with the
-/// header); stops at the first error, which it returns.
-fn write_blocks(out: &Path, csv: &Path, blocks: mpsc::Receiver<Block>) -> Result<(), Failure> {
-    let mut w = None;
+/// Writes channels.csv (`file`, at `csv`) from the blocks as they come; stops at the first
+/// error, which it returns.
+fn write_blocks(file: fs::File, csv: &Path, blocks: mpsc::Receiver<Block>) -> Result<(), Failure> {
+    let mut w = BufWriter::new(file);
     for block in blocks {
         match block {
             Block::Header(names) => {
-                fs::create_dir_all(out).map_err(|e| io_fail("create", out, e))?;
-                let file = fs::File::create(csv).map_err(|e| io_fail("create", csv, e))?;
-                let mut f = BufWriter::new(file);
                 let names: Vec<&str> = names.iter().map(String::as_str).collect();
-                write_csv_header(&mut f, &names).map_err(|e| io_fail("write", csv, e))?;
-                w = Some(f);
+                write_csv_header(&mut w, &names)
             }
-            Block::Rows(rows, width) => {
-                if let Some(f) = w.as_mut() {
-                    write_csv_rows(f, &rows, width).map_err(|e| io_fail("write", csv, e))?;
-                }
-            }
+            Block::Rows(rows, width) => write_csv_rows(&mut w, &rows, width),
         }
+        .map_err(|e| io_fail("write", csv, e))?;
     }
-    match w {
-        Some(mut f) => f.flush().map_err(|e| io_fail("write", csv, e)),
-        None => Ok(()),
-    }
+    w.flush().map_err(|e| io_fail("write", csv, e))
 }
 
 /// A channel selection that cannot be used is invalid input (exit 2).
