@@ -36,9 +36,9 @@ pub mod decision;
 pub mod error;
 pub mod grid;
 pub mod limits;
-pub mod reading;
 pub mod map;
 pub mod map_result;
+pub mod reading;
 pub mod result;
 pub mod row;
 pub mod rules;
@@ -56,7 +56,6 @@ pub use limits::{
     format_limit, LimitKind, Limits, DEFAULT_DYNAMIC_FACTOR_LIMIT, DEFAULT_FORCE_LIMIT_N,
     DEFAULT_SPERLING_LIMIT,
 };
-pub use reading::{read_run, Reading};
 pub use map::{
     assemble_map, map_warnings, run_map, validate_map, MapEvent, MapGrid, MapJob, MapPoint,
 };
@@ -64,8 +63,11 @@ pub use map_result::{
     FlatUsed, ForceComparison, MapAxis, MapPointResult, MapResult, RuleComparison,
     MAP_FORMAT_VERSION,
 };
+pub use reading::{read_run, Reading};
 pub use result::{SweepResult, FORMAT_VERSION};
-pub use row::{evaluated_wheels, row_from_report, row_from_result, Metrics, SpeedRow};
+pub use row::{
+    evaluated_wheels, row_channels, row_from_report, row_from_result, Metrics, SpeedRow,
+};
 pub use rules::{BandKind, RuleOnAxis, RuleQuantity, ServiceRule, RULES};
 pub use run::{
     assemble, params_at, run_job, run_jobs, run_speed, run_speed_with_progress, run_sweep,

@@ -2,26 +2,94 @@
 
 use super::args::ParamArgs;
 use super::failure::{load_params, print_warnings, tenths, Failure, Use};
-use super::io::{print_stdout, OutDir, OutFile, CSV_MAX_BYTES};
-use railvib::report::{write_run_csv, ReportOptions, RunReport};
+use super::io::{io_failure, print_stdout, OutDir, OutFile, CSV_MAX_BYTES};
+use railvib::report::{write_csv_header, write_csv_rows, ReportOptions, RunReport, BODY_CHANNELS};
+use railvib::results::Channel;
+use railvib::solver::{channel_names, ChannelError, ChannelSelection};
+use std::fs;
+use std::io::{BufWriter, Write};
 use std::path::Path;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::mpsc;
 use std::time::Instant;
 
-pub fn run(p: &ParamArgs, out: &Path) -> Result<(), Failure> {
+pub fn run(p: &ParamArgs, out: &Path, channels: Option<&str>) -> Result<(), Failure> {
     let params = load_params(p, Use::Run)?;
-    // Checked before any work: the outputs can be written.
+    let selection = match channels {
+        Some(text) => ChannelSelection::parse(text).map_err(channel_failure)?,
+        None => ChannelSelection::All,
+    };
+    // Refused before the run (exit 2) with the list of the run's channels.
+    selection
+        .resolve(&channel_names(&params))
+        .map_err(channel_failure)?;
+    // Checked before any work: the outputs can be written. Both are written to temporary
+    // names and renamed together at the end; a failure leaves neither (nor the directory,
+    // if it was made here).
     let mut outputs = OutDir::prepare(out, &["summary.json", "channels.csv"])?;
     print_warnings(&railvib::model::warnings(&params));
     let start = Instant::now();
     let mut progress = tenths("railvib", " simulated");
-    let result = railvib::solver::simulate(&params, &mut progress)?;
-    let run_time = start.elapsed().as_secs_f64();
-    let mut report = RunReport::build(&params, &result, &ReportOptions::default());
-    report.run_time_s = Some(run_time);
+    // The body channels are sampled besides the selection for the report's ride (Sperling,
+    // EN 12299); channels.csv holds the selection alone.
+    let sampled = selection.clone().with_names(&BODY_CHANNELS);
+    let csv = out.join("channels.csv");
+    let file = outputs.open("channels.csv")?;
+    // channels.csv is written on a second thread while the run goes on: the time loop hands
+    // over the rows sampled since its last report (200 times a run), the writer formats them;
+    // a writer that fails stops the run. After the run this thread builds the report while
+    // the writer finishes.
+    let failed = AtomicBool::new(false);
+    let (outcome, written) = std::thread::scope(|scope| {
+        let (tx, rx) = mpsc::channel::<Block>();
+        let writer = scope.spawn(|| {
+            let written = write_blocks(file, &csv, rx);
+            failed.store(written.is_err(), Ordering::Relaxed);
+            written
+        });
+        let mut sent = 0;
+        let mut columns: Vec<usize> = Vec::new();
+        let mut sink = |time: &[f64], channels: &[Channel]| {
+            if sent == 0 {
+                columns = (0..channels.len())
+                    .filter(|&i| selection.matches(&channels[i].name))
+                    .collect();
+                let names = columns.iter().map(|&i| channels[i].name.clone()).collect();
+                // A send fails only once the writer has stopped on an error, which it returns.
+                let _ = tx.send(Block::Header(names));
+            }
+            let mut rows = Vec::with_capacity((time.len() - sent) * (1 + columns.len()));
+            for (i, t) in time.iter().enumerate().skip(sent) {
+                rows.push(*t);
+                rows.extend(columns.iter().map(|&c| channels[c].samples[i]));
+            }
+            sent = time.len();
+            let _ = tx.send(Block::Rows(rows, 1 + columns.len()));
+        };
+        let mut progress = |f: f64| !failed.load(Ordering::Relaxed) && progress(f);
+        let result =
+            railvib::solver::simulate_streaming(&params, &sampled, &mut progress, &mut sink);
+        drop(tx);
+        let run_time = start.elapsed().as_secs_f64();
+        let outcome = result.map(|result| {
+            let mut report = RunReport::build(&params, &result, &ReportOptions::default());
+            report.run_time_s = Some(run_time);
+            (result, run_time, report)
+        });
+        let written = writer
+            .join()
+            .unwrap_or_else(|panic| std::panic::resume_unwind(panic));
+        (outcome, written)
+    });
+    // The writer's failure first: it is what stopped the run.
+    let (result, run_time, report) = match (outcome, written) {
+        (Ok(done), Ok(())) => done,
+        (_, Err(e)) => return Err(e),
+        (Err(e), Ok(())) => return Err(e.into()),
+    };
     // The warnings the run itself found (its self-check), after those of the parameters.
     print_warnings(report.warnings.iter().skip(result.warnings.len()));
     outputs.write_text("summary.json", &report.summary_json())?;
-    outputs.write("channels.csv", |mut w| write_run_csv(&mut w, &result))?;
     let dir = outputs.dir().to_path_buf();
     outputs.commit()?;
     say!(
@@ -34,6 +102,39 @@ pub fn run(p: &ParamArgs, out: &Path) -> Result<(), Failure> {
         dir.join("channels.csv").display()
     );
     Ok(())
+}
+
+/// What the time loop hands the writer of channels.csv.
+enum Block {
+    /// The names of the columns after `time_s`.
+    Header(Vec<String>),
+    /// Rows of the table, row by row the given number of values (the time first).
+    Rows(Vec<f64>, usize),
+}
+
+/// Writes channels.csv (`file`, at `csv`) from the blocks as they come; stops at the first
+/// error, which it returns.
+fn write_blocks(file: fs::File, csv: &Path, blocks: mpsc::Receiver<Block>) -> Result<(), Failure> {
+    let mut w = BufWriter::new(file);
+    for block in blocks {
+        match block {
+            Block::Header(names) => {
+                let names: Vec<&str> = names.iter().map(String::as_str).collect();
+                write_csv_header(&mut w, &names)
+            }
+            Block::Rows(rows, width) => write_csv_rows(&mut w, &rows, width),
+        }
+        .map_err(|e| io_failure("write", csv, e))?;
+    }
+    w.flush().map_err(|e| io_failure("write", csv, e))
+}
+
+/// A channel selection that cannot be used is invalid input (exit 2).
+fn channel_failure(e: ChannelError) -> Failure {
+    Failure {
+        code: 2,
+        message: format!("--channels: {e}"),
+    }
 }
 
 pub fn modes(p: &ParamArgs, rigid: bool) -> Result<(), Failure> {

@@ -43,10 +43,11 @@ impl From<ParamError> for Failure {
 
 impl From<EngineError> for Failure {
     fn from(e: EngineError) -> Self {
-        // Invalid parameters, a time step beyond the stability limit and a static
-        // equilibrium that cannot be found are the input's fault.
+        // Invalid parameters or channel patterns, a time step beyond the stability limit and
+        // a static equilibrium that cannot be found are the input's fault.
         let code = match e {
             EngineError::Invalid(_)
+            | EngineError::Channels(_)
             | EngineError::TimeStepTooLarge { .. }
             | EngineError::Static { .. } => 2,
             _ => 1,

@@ -110,7 +110,7 @@ pub struct OutDir {
     committed: bool,
 }
 
-fn io_failure(what: &str, path: &Path, e: impl std::fmt::Display) -> Failure {
+pub fn io_failure(what: &str, path: &Path, e: impl std::fmt::Display) -> Failure {
     Failure {
         code: 1,
         message: format!("cannot {what} {}: {e}", path.display()),
@@ -189,12 +189,10 @@ impl OutDir {
         &self.dir
     }
 
-    /// Writes `name` (to its temporary name) with `fill`.
-    pub fn write(
-        &mut self,
-        name: &str,
-        fill: impl FnOnce(&mut dyn Write) -> io::Result<()>,
-    ) -> Result<(), Failure> {
+    /// Opens `name` for writing (at its temporary name, or in place for a device or a pipe),
+    /// for a caller that fills it itself (on another thread while the run goes on); the
+    /// file is kept or removed with the others.
+    pub fn open(&mut self, name: &str) -> Result<File, Failure> {
         let target = self.dir.join(name);
         // A device (`/dev/null`, `/dev/full`) or a pipe is written in place.
         let special = fs::metadata(&target).is_ok_and(|m| !m.is_file() && !m.is_dir());
@@ -210,11 +208,21 @@ impl OutDir {
         }
         .map_err(|e| io_failure("write", &target, e))?;
         if special {
-            self.direct.push(target.clone());
+            self.direct.push(target);
         } else {
-            self.written.push((path.clone(), target.clone()));
+            self.written.push((path, target));
         }
-        let mut w = BufWriter::new(file);
+        Ok(file)
+    }
+
+    /// Writes `name` (to its temporary name) with `fill`.
+    pub fn write(
+        &mut self,
+        name: &str,
+        fill: impl FnOnce(&mut dyn Write) -> io::Result<()>,
+    ) -> Result<(), Failure> {
+        let target = self.dir.join(name);
+        let mut w = BufWriter::new(self.open(name)?);
         fill(&mut w)
             .and_then(|()| w.flush())
             .map_err(|e| io_failure("write", &target, e))

@@ -11,8 +11,8 @@ macro_rules! say {
 mod args;
 mod commands;
 mod failure;
-mod map;
 mod io;
+mod map;
 mod study;
 mod sweep;
 
@@ -37,7 +37,7 @@ pub fn main() -> ExitCode {
         Command::Specs => io::print_stdout(
             &serde_json::to_string_pretty(&Params::specs()).expect("specs serialize"),
         ),
-        Command::Run { p, out } => run(&p, &out),
+        Command::Run { p, out, channels } => run(&p, &out, channels.as_deref()),
         Command::Modes { p, rigid_track } => modes(&p, rigid_track),
         Command::Study {
             out,
