@@ -56,7 +56,7 @@ NULL_OK = {
     "first_failing_speed_km_per_h", "permissible_speed_km_per_h", "binding_limit",
     "highest_passing_speed_km_per_h", "first_s", "crest_factor", "rms", "step",
     "ax_p95_m_s2", "ay_p95_m_s2", "n_mv", "sensitivity", "first_contact_loss_w1_left_s",
-    "wall_time_s", "railvib_sensitivity", "paper", "agrees",
+    "wall_time_s", "railvib_sensitivity", "paper", "agrees", "paper_model_agrees", "paper_model_ratio",
 }
 NAN_RE = re.compile(rb"(?i)(?<![a-z_])[+-]?(nan|inf|infinity)(?![a-z_])")
 PROGRESS_RE = re.compile(r"^railvib( study)?: +(\d+ % |modes of \d+ coordinates|\d+/\d+ modes converged)")
@@ -504,6 +504,9 @@ def case_params_file(idx, rng, specs) -> Case:
     else:
         argv += ["--length-m", "50", "--out", "{d}/rails.csv"]
         outputs, checks = ["rails.csv"], []
+    # A --set overrides the file's value at its path: that path is then not wrong.
+    set_paths = {argv[i + 1].split("=", 1)[0] for i, a in enumerate(argv[:-1]) if a == "--set"}
+    mention = [g for g in mention if not (len(g) == 1 and g[0] in set_paths)]
     return Case(idx, "params-file", f"{name}", argv, files=files, expect=expect,
                 mention=mention, long_tokens=long_tokens, outputs=outputs, checks=checks, sub=cmd)
 
@@ -577,7 +580,9 @@ def case_set_bad(idx, rng, specs) -> Case:
 
 
 def case_measured(idx, rng, specs) -> Case:
-    length = rng.uniform(25, 80)
+    # Long enough to cover a short run: the car (wheelsets 1 to 4) and the track window's
+    # margins ahead and behind need about 54 m (the CLI names what a run must cover).
+    length = rng.uniform(60, 100)
     rows = measured_rows(rng, length)
     k = rng.randrange(2, len(rows))  # a data row (1-based line number k+1 with the header)
     line = k + 1
@@ -806,7 +811,7 @@ def case_out_path(idx, rng, specs) -> Case:
     elif cmd == "irregularity":
         argv += ["--set", "irregularity.kind=german-low", "--length-m", "30"]
     else:
-        argv += ["--duration-s", "0.05", "--threads", "1"]
+        argv += ["--duration-s", "0.6", "--threads", "1"]
     argv += ["--out", out]
     basename = out.rsplit("/", 1)[-1]
     mention = [[out.replace("{d}/", ""), basename]] if expect == "io" and out and len(basename) <= ECHO_MAX else []
@@ -884,8 +889,10 @@ def case_irregularity(idx, rng, specs) -> Case:
 
 def case_study(idx, rng, specs) -> Case:
     name = rng.choice(["valid", "zero", "negative", "nan", "inf", "huge", "tiny", "threads-zero"])
-    dur = {"valid": "0.05", "zero": "0", "negative": "-1", "nan": "NaN", "inf": "inf", "huge": "1e308",
-           "tiny": "1e-9", "threads-zero": "0.05"}[name]
+    # The study's runs are at least 0.5 s long (its peaks are taken after 0.5 s): 0.05 s is
+    # refused ("tiny"), 0.6 s runs.
+    dur = {"valid": "0.6", "zero": "0", "negative": "-1", "nan": "NaN", "inf": "inf", "huge": "1e308",
+           "tiny": "0.05", "threads-zero": "0.6"}[name]
     threads = "0" if name == "threads-zero" else "1"
     argv = ["{bin}", "study", "--out", "{d}/st", f"--duration-s={dur}", "--threads", threads]
     expect = "valid" if name in ("valid",) else ("either" if name == "threads-zero" else "invalid")
@@ -953,7 +960,9 @@ def case_core_set(idx, rng, specs) -> Case:
             value = rng.choice(BAD_TEXT + ["local", "chord", "3", "0.5", "-0"])
         if len(value) > ECHO_MAX:
             long_tokens.append(value)
-        if len(path) > ECHO_MAX:
+        # A field's own path is named whole in a message, however long; only an invented one
+        # counts as an echoed value.
+        if len(path) > ECHO_MAX and path in BAD_PATHS:
             long_tokens.append(path)
         pairs.append(f"{path}={value}")
     return Case(idx, "core-set", f"{len(pairs)}-pairs", ["{core}", "set-path"] + pairs, expect="core",
