@@ -208,7 +208,8 @@ fn run_writes_during_the_run_the_text_of_the_whole_run() {
 /// Truth: the device that is always full (`/dev/full`, every write fails with ENOSPC).
 /// channels.csv pointing there makes the writer fail at its first block: the run stops at
 /// once instead of running its 10 s to the end, exits non-zero naming the file, and leaves
-/// neither channels.csv nor summary.json.
+/// no file behind: no summary.json, no temporary file, and the link the user made is left as
+/// it was (a device is written in place, never replaced or removed).
 #[cfg(target_os = "linux")]
 #[test]
 fn a_writer_that_fails_stops_the_run_and_leaves_no_file() {
@@ -233,8 +234,13 @@ fn a_writer_that_fails_stops_the_run_and_leaves_no_file() {
         !err.contains("100 % simulated"),
         "the run was not stopped: {err}"
     );
-    assert!(std::fs::symlink_metadata(dir.join("channels.csv")).is_err());
-    assert!(!dir.join("summary.json").exists());
+    let link = std::fs::symlink_metadata(dir.join("channels.csv")).unwrap();
+    assert!(link.file_type().is_symlink());
+    let left: Vec<_> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    assert_eq!(left, ["channels.csv"], "files left behind");
     assert!(took < 30.0, "{took} s");
     let _ = std::fs::remove_dir_all(&dir);
 }
