@@ -137,8 +137,9 @@ impl Weighting {
 }
 
 /// Applies a weighting to a signal sampled at `fs_hz`, in the frequency domain: mean removed,
-/// zero-padded to 2N (so the filter acts as a causal filter started at rest, without wrap-
-/// around), multiplied by H(f) line by line, transformed back and cut to N samples.
+/// zero-padded to at least 2N (so the filter acts as a causal filter started at rest, without
+/// wrap-around; [`padded_length`]), multiplied by H(f) line by line, transformed back and cut
+/// to N samples.
 pub fn apply_weighting(
     values: &[f64],
     fs_hz: f64,
@@ -147,7 +148,7 @@ pub fn apply_weighting(
     check_values("values", values)?;
     check_positive("fs_hz", fs_hz)?;
     let n = values.len();
-    let m = 2 * n;
+    let m = padded_length(n);
     let (r2c, c2r) = plans(m);
     let mean = values.iter().sum::<f64>() / n as f64;
     let mut buf = r2c.make_input_vec();
@@ -166,6 +167,27 @@ pub fn apply_weighting(
     c2r.process(&mut spec, &mut buf)?;
     buf.truncate(n);
     Ok(buf)
+}
+
+/// The transform length for `n` samples: the smallest even number ≥ 2n with no prime factor
+/// above 5. A run's signal has 5·10⁴·T + 1 samples, and 2n then has a large prime factor
+/// (10 s: 100 002 = 2·3·7·2381), whose transform needs Rader's algorithm, several times slower
+/// than radix 2/3/5 passes; the longer padding only moves the periodic repetition of the
+/// filter's impulse response further out (beyond N samples of lag, where it has decayed).
+pub fn padded_length(n: usize) -> usize {
+    let smooth = |m: usize| {
+        let mut r = m;
+        for p in [2, 3, 5] {
+            while r % p == 0 {
+                r /= p;
+            }
+        }
+        r == 1
+    };
+    (2 * n.max(1)..)
+        .step_by(2)
+        .find(|&m| smooth(m))
+        .expect("5-smooth numbers are unbounded")
 }
 
 /// The forward and inverse real FFT of length `m`.
@@ -349,7 +371,7 @@ mod tests {
                 .collect()
         };
         let fresh = |x: &[f64], fs: f64| -> Vec<f64> {
-            let (n, m) = (x.len(), 2 * x.len());
+            let (n, m) = (x.len(), padded_length(x.len()));
             let mut planner = RealFftPlanner::<f64>::new();
             let (r2c, c2r) = (planner.plan_fft_forward(m), planner.plan_fft_inverse(m));
             let mean = x.iter().sum::<f64>() / n as f64;
@@ -375,6 +397,82 @@ mod tests {
         for x in [&a, &a, &b, &a, &b, &b] {
             let y = apply_weighting(x, 200.0, Weighting::Wb).unwrap();
             assert_eq!(bits(&y), bits(&fresh(x, 200.0)));
+        }
+    }
+
+    /// Truth: the definition — the least even number ≥ 2n whose only prime factors are 2, 3
+    /// and 5 — by brute force.
+    #[test]
+    fn padded_length_is_the_least_even_5_smooth_length() {
+        let smooth = |mut m: usize| {
+            for p in [2, 3, 5] {
+                while m % p == 0 {
+                    m /= p;
+                }
+            }
+            m == 1
+        };
+        for n in 1..3000 {
+            let m = padded_length(n);
+            assert!(m >= 2 * n && m % 2 == 0 && smooth(m), "{n}: {m}");
+            assert!(
+                (2 * n..m).step_by(2).all(|k| !smooth(k)),
+                "{n}: {m} not the least"
+            );
+        }
+        // A 10 s run at 5 kHz: 50 001 samples, 2n = 100 002 = 2·3·7·2381.
+        assert_eq!(padded_length(50_001), 101_250);
+    }
+
+    /// Truth: the weighting is a causal filter started at rest; padding to 2N or to the longer
+    /// smooth length differs only by the filter's impulse response beyond N samples of lag
+    /// (where Wb and Wd have decayed), so the two agree to far below any reported digit.
+    #[test]
+    fn smooth_padding_gives_the_filter_of_padding_to_2n() {
+        let fs = 5000.0;
+        let n = 50_001;
+        let x: Vec<f64> = (0..n)
+            .map(|i| {
+                let t = i as f64 / fs;
+                (2.0 * PI * 1.1 * t).sin()
+                    + 0.3 * (2.0 * PI * 7.3 * t).sin()
+                    + 0.05 * (37.0 * t).cos()
+            })
+            .collect();
+        for wt in [Weighting::Wb, Weighting::Wd] {
+            let m = 2 * n;
+            let mut planner = RealFftPlanner::<f64>::new();
+            let (r2c, c2r) = (planner.plan_fft_forward(m), planner.plan_fft_inverse(m));
+            let mean = x.iter().sum::<f64>() / n as f64;
+            let mut buf = r2c.make_input_vec();
+            for (b, v) in buf.iter_mut().zip(&x) {
+                *b = v - mean;
+            }
+            let mut spec = r2c.make_output_vec();
+            r2c.process(&mut buf, &mut spec).unwrap();
+            let last = spec.len() - 1;
+            for (k, s) in spec.iter_mut().enumerate() {
+                *s *= wt.response(k as f64 * fs / m as f64) / m as f64;
+                if k == 0 || k == last {
+                    s.im = 0.0;
+                }
+            }
+            c2r.process(&mut spec, &mut buf).unwrap();
+            let y = apply_weighting(&x, fs, wt).unwrap();
+            let rms = (buf[..n].iter().map(|v| v * v).sum::<f64>() / n as f64).sqrt();
+            let worst = y
+                .iter()
+                .zip(&buf[..n])
+                .map(|(a, b)| (a - b).abs())
+                .fold(0.0, f64::max);
+            println!(
+                "{wt:?}: largest difference {:.3e} of an rms {rms:.3e}",
+                worst
+            );
+            assert!(
+                worst < 1e-6 * rms,
+                "{wt:?}: {worst} against an rms of {rms}"
+            );
         }
     }
 }
