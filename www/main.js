@@ -65,9 +65,13 @@ const LONG_RUN_S = 20;
 // A link's notice names this many of the entries it could not use, then counts the rest.
 const NAMED_ENTRIES = 5;
 
+// Longest entry a link's notice repeats: room for a key, a shortened value and the core's
+// whole reason (a reason names the field by its label and says what would be accepted).
+const ENTRY_MAX = 400;
+
 /** `list` of texts, the first NAMED_ENTRIES of them, then how many more. */
 function summarize(list) {
-  const cut = (t) => (t.length > 160 ? `${t.slice(0, 157)}…` : t);
+  const cut = (t) => (t.length > ENTRY_MAX ? `${t.slice(0, ENTRY_MAX - 1)}…` : t);
   const shown = list.slice(0, NAMED_ENTRIES).map(cut).join('; ');
   return list.length > NAMED_ENTRIES ? `${shown}; and ${list.length - NAMED_ENTRIES} more` : shown;
 }

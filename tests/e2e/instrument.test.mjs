@@ -181,7 +181,9 @@ test('the cross-hair reads every curve, a drag zooms all charts, a double-click 
     await page.mouse.dblclick(box.x + box.width * 0.5, y);
     await page.waitForFunction(() => document.querySelector('#chart-contact').dataset.window === '0,0.5');
     // A window that cannot be shown is refused with its reason; the charts keep theirs.
-    await page.fill('#window-t0', '0.4');
+    // The start set without an event (as if typed while the end is being typed), so that no
+    // valid intermediate window (0.4 to 0.5) is applied on the way.
+    await page.$eval('#window-t0', (el) => { el.value = '0.4'; });
     await page.fill('#window-t1', '0.2');
     await page.press('#window-t1', 'Enter');
     await page.waitForSelector('#window-err:not([hidden])');
