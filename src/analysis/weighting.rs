@@ -360,6 +360,31 @@ mod tests {
         assert!((ratio(4.0) - 0.924).abs() < 0.01, "{}", ratio(4.0));
     }
 
+    /// The weighting of `x` by real FFTs of length `m` planned afresh, written out as
+    /// [`apply_weighting`]'s definition: the independent reference of the tests below.
+    fn weighted_fresh(x: &[f64], fs: f64, wt: Weighting, m: usize) -> Vec<f64> {
+        let n = x.len();
+        let mut planner = RealFftPlanner::<f64>::new();
+        let (r2c, c2r) = (planner.plan_fft_forward(m), planner.plan_fft_inverse(m));
+        let mean = x.iter().sum::<f64>() / n as f64;
+        let mut buf = r2c.make_input_vec();
+        for (b, v) in buf.iter_mut().zip(x) {
+            *b = v - mean;
+        }
+        let mut spec = r2c.make_output_vec();
+        r2c.process(&mut buf, &mut spec).unwrap();
+        let last = spec.len() - 1;
+        for (k, s) in spec.iter_mut().enumerate() {
+            *s *= wt.response(k as f64 * fs / m as f64) / m as f64;
+            if k == 0 || k == last {
+                s.im = 0.0;
+            }
+        }
+        c2r.process(&mut spec, &mut buf).unwrap();
+        buf.truncate(n);
+        buf
+    }
+
     /// The plans kept from the last call change no number: a weighting after one of another
     /// length (the plans replaced) and a repeated one (the plans reused) give the bits of the
     /// same weighting computed with plans made afresh, in-line here.
@@ -370,28 +395,8 @@ mod tests {
                 .map(|i| (0.37 * i as f64).sin() + 0.1 * (2.9 * i as f64).cos())
                 .collect()
         };
-        let fresh = |x: &[f64], fs: f64| -> Vec<f64> {
-            let (n, m) = (x.len(), padded_length(x.len()));
-            let mut planner = RealFftPlanner::<f64>::new();
-            let (r2c, c2r) = (planner.plan_fft_forward(m), planner.plan_fft_inverse(m));
-            let mean = x.iter().sum::<f64>() / n as f64;
-            let mut buf = r2c.make_input_vec();
-            for (b, v) in buf.iter_mut().zip(x) {
-                *b = v - mean;
-            }
-            let mut spec = r2c.make_output_vec();
-            r2c.process(&mut buf, &mut spec).unwrap();
-            let last = spec.len() - 1;
-            for (k, s) in spec.iter_mut().enumerate() {
-                *s *= Weighting::Wb.response(k as f64 * fs / m as f64) / m as f64;
-                if k == 0 || k == last {
-                    s.im = 0.0;
-                }
-            }
-            c2r.process(&mut spec, &mut buf).unwrap();
-            buf.truncate(n);
-            buf
-        };
+        let fresh =
+            |x: &[f64], fs: f64| weighted_fresh(x, fs, Weighting::Wb, padded_length(x.len()));
         let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
         let (a, b) = (signal(3000), signal(1234));
         for x in [&a, &a, &b, &a, &b, &b] {
@@ -440,29 +445,12 @@ mod tests {
             })
             .collect();
         for wt in [Weighting::Wb, Weighting::Wd] {
-            let m = 2 * n;
-            let mut planner = RealFftPlanner::<f64>::new();
-            let (r2c, c2r) = (planner.plan_fft_forward(m), planner.plan_fft_inverse(m));
-            let mean = x.iter().sum::<f64>() / n as f64;
-            let mut buf = r2c.make_input_vec();
-            for (b, v) in buf.iter_mut().zip(&x) {
-                *b = v - mean;
-            }
-            let mut spec = r2c.make_output_vec();
-            r2c.process(&mut buf, &mut spec).unwrap();
-            let last = spec.len() - 1;
-            for (k, s) in spec.iter_mut().enumerate() {
-                *s *= wt.response(k as f64 * fs / m as f64) / m as f64;
-                if k == 0 || k == last {
-                    s.im = 0.0;
-                }
-            }
-            c2r.process(&mut spec, &mut buf).unwrap();
+            let buf = weighted_fresh(&x, fs, wt, 2 * n);
             let y = apply_weighting(&x, fs, wt).unwrap();
-            let rms = (buf[..n].iter().map(|v| v * v).sum::<f64>() / n as f64).sqrt();
+            let rms = (buf.iter().map(|v| v * v).sum::<f64>() / n as f64).sqrt();
             let worst = y
                 .iter()
-                .zip(&buf[..n])
+                .zip(&buf)
                 .map(|(a, b)| (a - b).abs())
                 .fold(0.0, f64::max);
             println!(
