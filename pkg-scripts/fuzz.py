@@ -381,6 +381,7 @@ def case_run_outside(idx, rng, specs) -> Case:
     fields = rng.sample([s for s in specs.all if s["path"] != "irregularity.kind"], k)
     as_file = rng.random() < 0.5
     mention, long_tokens, sets = [], [], []
+    broken = False
     tree: dict = {"simulation": {"duration_s": 0.02}}
     raw_json = []
     for s in fields:
@@ -389,6 +390,7 @@ def case_run_outside(idx, rng, specs) -> Case:
         if as_file and as_text:
             # A bare token in the file is a JSON syntax error: its place (path or line) will do.
             mention.append([path, "line "])
+            broken = broken or not strict_json(v if isinstance(v, str) else json.dumps(v))
         else:
             mention += mention_for(specs, s, path, tag)
         text = v if isinstance(v, str) and as_text else json.dumps(v)
@@ -404,6 +406,10 @@ def case_run_outside(idx, rng, specs) -> Case:
                 set_in_file(tree, path, v)
         else:
             sets += ["--set", f"{path}={text}"]
+    if broken:
+        # A file that does not parse is reported at its first syntax error (a line and a
+        # column): the values after it, or beside it, cannot be read, so they are not asked for.
+        mention = [g for g in mention if "line " in g]
     files = {}
     if as_file:
         body = json.dumps(tree, indent=1)
@@ -415,6 +421,17 @@ def case_run_outside(idx, rng, specs) -> Case:
         argv = ["{bin}", "run", "--out", "{d}/out", "--set", "simulation.duration_s=0.02"] + sets
     return Case(idx, "run-outside", ("file" if as_file else "set") + f"-{k}", argv, files=files,
                 expect="invalid", mention=mention, long_tokens=long_tokens, outputs=["out"])
+
+
+def strict_json(text: str) -> bool:
+    """Whether `text` is one JSON value as a strict parser reads it (no NaN or Infinity)."""
+    def refuse(_):
+        raise ValueError("not JSON")
+    try:
+        json.loads(text, parse_constant=refuse)
+        return True
+    except ValueError:
+        return False
 
 
 def set_in_file(tree: dict, path: str, value) -> None:
@@ -548,7 +565,9 @@ def case_set_bad(idx, rng, specs) -> Case:
     while len(pairs) < want or not any(p[3] for p in pairs):
         p = bad_pair(rng, specs)
         key = p[0].split("=", 1)[0]
-        if key in seen:  # a later --set of the same path would overrule an earlier one
+        # A later --set of the same path, or of a group that holds it (`simulation={}` after
+        # `simulation.speed_km_per_h=…`), would overrule an earlier one.
+        if any(key == k or key.startswith(k + ".") or k.startswith(key + ".") for k in seen):
             continue
         seen.add(key)
         pairs.append(p)

@@ -143,7 +143,7 @@ fn across_fields(p: &Params, out: &mut Vec<Violation>) {
             value: number_text(v.wheelset_half_distance_m),
             constraint: format!(
                 "must be less than vehicle.bogie_pivot_half_distance_m = {} m (the bogies would overlap)",
-                v.bogie_pivot_half_distance_m
+                number_text(v.bogie_pivot_half_distance_m)
             ),
         });
     }

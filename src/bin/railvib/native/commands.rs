@@ -176,8 +176,25 @@ pub fn irregularity(p: &ParamArgs, length_m: f64, out: &Path) -> Result<(), Fail
         )));
     }
     let file = OutFile::prepare(out)?;
-    let csv = railvib::model::irregularity::profile_csv(&params, length_m)
-        .map_err(|e| Failure::invalid(e.to_string()))?;
+    use railvib::model::irregularity::IrregularityError;
+    let csv = railvib::model::irregularity::profile_csv(&params, length_m).map_err(|e| {
+        Failure::invalid(match e {
+            // Here the profile is written over --length-m, not run over.
+            IrregularityError::TooShort {
+                first,
+                last,
+                need_from,
+                need_to,
+            } => format!(
+                "irregularity.measured (--measured): the profile covers x = {} … {} m but --length-m asks for {} … {} m",
+                railvib::params::spec::number_text(first),
+                railvib::params::spec::number_text(last),
+                railvib::params::spec::number_text(need_from),
+                railvib::params::spec::number_text(need_to)
+            ),
+            e => e.to_string(),
+        })
+    })?;
     let path = file.write_text(&csv)?;
     say!(
         "railvib: {} over {length_m} m written to {}",
