@@ -142,6 +142,21 @@ pub(crate) fn tick(v: f64, decimals: usize) -> String {
     }
 }
 
+/// A chart as an SVG document of `width` × `height` pixels (at least 50 × 50), drawn by
+/// `draw` at scale 1: the export twin of every canvas chart.
+pub(crate) fn svg_document<T>(
+    width: u32,
+    height: u32,
+    draw: impl FnOnce(DrawingArea<SVGBackend<'_>, Shift>, Theme) -> Result<T, JsError>,
+) -> Result<String, JsError> {
+    let mut out = String::new();
+    {
+        let backend = SVGBackend::with_string(&mut out, (width.max(50), height.max(50)));
+        draw(backend.into_drawing_area(), Theme { scale: 1.0 })?;
+    }
+    Ok(out)
+}
+
 pub(crate) fn draw_err<E: std::fmt::Display>(e: E) -> JsError {
     JsError::new(&format!("drawing the chart failed: {e}"))
 }

@@ -10,7 +10,7 @@
 //!
 //! The data is the `result` of `mapAssemble` (the core's `MapResult`).
 
-use super::chart::{curve_colour, decimals, draw_err, rgb, tick, Surface, Theme};
+use super::chart::{curve_colour, decimals, draw_err, rgb, svg_document, tick, Surface, Theme};
 use super::hook;
 use crate::analysis::contour::contour_segments;
 use crate::palette;
@@ -961,15 +961,5 @@ pub fn map_chart_svg(
     hook();
     let def = chart_def(id)?;
     let data = read(result)?;
-    let mut out = String::new();
-    {
-        let backend = SVGBackend::with_string(&mut out, (width.max(50), height.max(50)));
-        draw(
-            backend.into_drawing_area(),
-            Theme { scale: 1.0 },
-            &def,
-            &data,
-        )?;
-    }
-    Ok(out)
+    svg_document(width, height, |area, theme| draw(area, theme, &def, &data))
 }

@@ -3,7 +3,7 @@
 //! maximum of every pixel column of the time window before drawing, so that a 10 s record at
 //! 5 kHz draws as fast as a short one and its peaks stay visible.
 
-use super::chart::{decimals, draw_err, draw_mesh, Surface, Theme};
+use super::chart::{decimals, draw_err, draw_mesh, svg_document, Surface, Theme};
 use super::{hook, to_js};
 use crate::analysis::envelope::envelope;
 use js_sys::{Array, Float64Array, Reflect};
@@ -345,15 +345,7 @@ pub fn series_svg(
 ) -> Result<String, JsError> {
     hook();
     let (layout, curves) = read(&layout, &series)?;
-    let mut out = String::new();
-    {
-        let backend = SVGBackend::with_string(&mut out, (width.max(50), height.max(50)));
-        draw(
-            backend.into_drawing_area(),
-            Theme { scale: 1.0 },
-            &layout,
-            &curves,
-        )?;
-    }
-    Ok(out)
+    svg_document(width, height, |area, theme| {
+        draw(area, theme, &layout, &curves)
+    })
 }

@@ -3,7 +3,7 @@
 //! text, with the frequency weightings of the ride indices over it on a second axis: Sperling's
 //! B(f) of the filter form (vertical) and EN 12299's Wb, both from `crate::analysis`.
 
-use super::chart::{draw_err, rgb, Surface, Theme};
+use super::chart::{draw_err, rgb, svg_document, Surface, Theme};
 use super::series::Mapping;
 use super::{hook, to_js};
 use crate::analysis::sperling::{weighting_b, Direction};
@@ -256,15 +256,7 @@ pub fn spectrum_svg(
 ) -> Result<String, JsError> {
     hook();
     let (layout, lines) = read(&layout, &series)?;
-    let mut out = String::new();
-    {
-        let backend = SVGBackend::with_string(&mut out, (width.max(50), height.max(50)));
-        draw(
-            backend.into_drawing_area(),
-            Theme { scale: 1.0 },
-            &layout,
-            &lines,
-        )?;
-    }
-    Ok(out)
+    svg_document(width, height, |area, theme| {
+        draw(area, theme, &layout, &lines)
+    })
 }

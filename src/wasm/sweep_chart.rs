@@ -5,7 +5,7 @@
 //! confidence). The charts are listed by [`sweep_charts`]; their data is the `result` of
 //! `sweepAssemble`.
 
-use super::chart::{curve_colour, decimals, draw_mesh, Surface, Theme};
+use super::chart::{curve_colour, decimals, draw_mesh, svg_document, Surface, Theme};
 use super::{hook, to_js};
 use crate::sweep::rules::force_rules;
 use crate::sweep::{LimitKind, Limits, Metrics, SpeedRow};
@@ -488,15 +488,5 @@ pub fn sweep_chart_svg(
     hook();
     let def = chart_def(id)?;
     let data = read(result)?;
-    let mut out = String::new();
-    {
-        let backend = SVGBackend::with_string(&mut out, (width.max(50), height.max(50)));
-        draw(
-            backend.into_drawing_area(),
-            Theme { scale: 1.0 },
-            &def,
-            &data,
-        )?;
-    }
-    Ok(out)
+    svg_document(width, height, |area, theme| draw(area, theme, &def, &data))
 }
