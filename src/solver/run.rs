@@ -120,6 +120,52 @@ pub struct Stepper<'a> {
     decay: Vec<(usize, f64)>,
 }
 
+/// One step of the update of [`Stepper::advance`] over every coordinate:
+/// `Δx ← Δx + Δt²·a;  x ← x + Δx;  v ← Δx/Δt + ½Δt·a`. Eight coordinates at a time as four
+/// two-lane vectors (each lane the same operations in the same order as one coordinate alone,
+/// so the bits do not depend on the grouping): one loop test, one pointer step and, in wasm,
+/// one interrupt check per eight coordinates instead of per two.
+#[inline(always)]
+fn zhai_update(x: &mut [f64], v: &mut [f64], a: &[f64], dx: &mut [f64], dt: f64) {
+    let (dt2, inv_dt, half_dt) = (dt * dt, 1.0 / dt, 0.5 * dt);
+    let n = x.len();
+    debug_assert!(v.len() == n && a.len() == n && dx.len() == n);
+    let n = n.min(v.len()).min(a.len()).min(dx.len());
+    let (x, v, a, dx) = (&mut x[..n], &mut v[..n], &a[..n], &mut dx[..n]);
+    let (x8, xr) = x.split_at_mut(n - n % 8);
+    let (v8, vr) = v.split_at_mut(n - n % 8);
+    let (a8, ar) = a.split_at(n - n % 8);
+    let (d8, dr) = dx.split_at_mut(n - n % 8);
+    let (dt2v, inv_dtv, half_dtv) = (
+        f64x2::splat(dt2),
+        f64x2::splat(inv_dt),
+        f64x2::splat(half_dt),
+    );
+    for (((xc, vc), ac), dc) in x8
+        .chunks_exact_mut(8)
+        .zip(v8.chunks_exact_mut(8))
+        .zip(a8.chunks_exact(8))
+        .zip(d8.chunks_exact_mut(8))
+    {
+        for k in 0..4 {
+            let j = 2 * k;
+            let ai = f64x2::new([ac[j], ac[j + 1]]);
+            let d = f64x2::new([dc[j], dc[j + 1]]) + dt2v * ai;
+            let xi = f64x2::new([xc[j], xc[j + 1]]) + d;
+            let vi = inv_dtv * d + half_dtv * ai;
+            [dc[j], dc[j + 1]] = d.to_array();
+            [xc[j], xc[j + 1]] = xi.to_array();
+            [vc[j], vc[j + 1]] = vi.to_array();
+        }
+    }
+    for (((xi, vi), ai), di) in xr.iter_mut().zip(vr.iter_mut()).zip(ar).zip(dr.iter_mut()) {
+        let d = *di + dt2 * ai;
+        *di = d;
+        *xi += d;
+        *vi = inv_dt * d + half_dt * ai;
+    }
+}
+
 impl<'a> Stepper<'a> {
     /// Starts from positions `x0` and velocities `v0` at t = 0.
     pub fn new(sys: &'a System, x0: Vec<f64>, v0: Vec<f64>, dt: f64) -> Self {
@@ -206,20 +252,7 @@ impl<'a> Stepper<'a> {
                 *d *= g;
             }
         }
-        let (dt2, inv_dt, half_dt) = (dt * dt, 1.0 / dt, 0.5 * dt);
-        let n = self.x.len();
-        let (x, v, a, dx) = (
-            &mut self.x[..n],
-            &mut self.v[..n],
-            &self.a[..n],
-            &mut self.dx[..n],
-        );
-        for (((xi, vi), ai), di) in x.iter_mut().zip(v.iter_mut()).zip(a).zip(dx.iter_mut()) {
-            let d = *di + dt2 * ai;
-            *di = d;
-            *xi += d;
-            *vi = inv_dt * d + half_dt * ai;
-        }
+        zhai_update(&mut self.x, &mut self.v, &self.a, &mut self.dx, dt);
         self.step += 1;
         self.evaluate(t1);
     }

@@ -61,17 +61,31 @@ impl TrackModel {
         let (k1v, m2k1) = (f64x2::splat(k1), f64x2::splat(-2.0 * k1));
         let (k2v, mk2) = (f64x2::splat(k2), f64x2::splat(-k2));
         let (mk4, m2k3) = (f64x2::splat(-k4), f64x2::splat(-2.0 * k3));
-        for ((q, o), sc) in xr[..nn]
-            .windows(3)
-            .zip(or[1..nn - 1].iter_mut())
-            .zip(&sr[1..nn - 1])
-        {
-            let (wp, tp) = (half(&q[0], 0), half(&q[0], 1));
-            let (w, t) = (half(&q[1], 0), half(&q[1], 1));
-            let (wn, tn) = (half(&q[2], 0), half(&q[2], 1));
+        let bend = |p: &[f64; 4], q: &[f64; 4], n: &[f64; 4], sc: &[f64; 4], o: &mut [f64; 4]| {
+            let (wp, tp) = (half(p, 0), half(p, 1));
+            let (w, t) = (half(q, 0), half(q, 1));
+            let (wn, tn) = (half(n, 0), half(n, 1));
             let f_w = k1v * (wp + wn) + m2k1 * w + k2v * (tp - tn);
             let f_t = mk4 * (tp + tn) + m2k3 * t + mk2 * (wp - wn);
             put(o, half(sc, 0) * f_w, half(sc, 1) * f_t);
+        };
+        // Two nodes per pass (the same operations per node; fewer loop tests and, in wasm,
+        // fewer interrupt checks), then the odd one left.
+        let inner = nn - 2;
+        let (o2, o1) = or[1..nn - 1].split_at_mut(inner - inner % 2);
+        let (s2, s1) = sr[1..nn - 1].split_at(inner - inner % 2);
+        for ((q, o), sc) in xr[..nn]
+            .windows(4)
+            .step_by(2)
+            .zip(o2.chunks_exact_mut(2))
+            .zip(s2.chunks_exact(2))
+        {
+            let (oa, ob) = o.split_at_mut(1);
+            bend(&q[0], &q[1], &q[2], &sc[0], &mut oa[0]);
+            bend(&q[1], &q[2], &q[3], &sc[1], &mut ob[0]);
+        }
+        if let ([o], [sc]) = (o1, s1) {
+            bend(&xr[nn - 3], &xr[nn - 2], &xr[nn - 1], sc, o);
         }
         // The free ends over the first and last sleeper: one element each.
         for r in [0, 1] {
