@@ -433,6 +433,15 @@ fn run_system(
     for f in fast.iter_mut() {
         f.max_abs = (f.c0 * src[f.i0] + f.c1 * src[f.i1]).abs();
     }
+    // Most of them are one entry of src itself (c1 = 0, c0 = 1: a coordinate's acceleration,
+    // a contact force), whose value |1·s + 0·s| is |s| to the bit: their peaks are kept per
+    // entry of src in one fixed-size pass (no gather, no bounds check), and given back to
+    // their channels after the run; only the body's points (two entries each) keep their own.
+    let single = |f: &FastPeak| f.c0 == 1.0 && f.c1 == 0.0 && f.i1 == f.i0;
+    let mut src_max = src.map(f64::abs);
+    let mut src_time = [0.0; NV + NWHEELS];
+    let (mut by_src, mut points): (Vec<FastPeak>, Vec<FastPeak>) =
+        fast.into_iter().partition(|f| single(f));
     record(sys, &probes, &mut channels, &s, 0.0);
     time_s.push(0.0);
     for step in 1..=nsteps {
@@ -451,7 +460,14 @@ fn run_system(
         }
         src[..NV].copy_from_slice(&s.a[..NV]);
         src[NV..].copy_from_slice(&s.contact.force);
-        for f in fast.iter_mut() {
+        for ((m, tm), v) in src_max.iter_mut().zip(src_time.iter_mut()).zip(&src) {
+            let val = v.abs();
+            if val > *m {
+                *m = val;
+                *tm = t;
+            }
+        }
+        for f in points.iter_mut() {
             let val = (f.c0 * src[f.i0] + f.c1 * src[f.i1]).abs();
             if val > f.max_abs {
                 f.max_abs = val;
@@ -475,7 +491,11 @@ fn run_system(
     if let Some(sink) = samples.as_mut() {
         sink(&time_s, &channels);
     }
-    let (step_peaks, unsampled) = every_step_peaks(&all, &wanted, &fast);
+    for f in by_src.iter_mut() {
+        (f.max_abs, f.time_s) = (src_max[f.i0], src_time[f.i0]);
+    }
+    by_src.append(&mut points);
+    let (step_peaks, unsampled) = every_step_peaks(&all, &wanted, &by_src);
     Ok(RunResult {
         time_s,
         channels,
