@@ -190,8 +190,9 @@ test('a link pasted into the open page is applied', async () => {
     await page.waitForSelector('body[data-ready="true"]');
     assert.equal(await page.inputValue(input('simulation.speed_km_per_h')), '55');
     // The reload aborts what the old page still had in flight (its workers' blob URLs, the
-    // module its spare run worker was loading).
-    session.problems.splice(0, Infinity, ...session.problems.filter((p) => !/^request failed: (blob:.*|.*\/pkg\/railvib_bg\.wasm) net::ERR_ABORTED$/.test(p)));
+    // module and its glue script that its spare run worker was loading: which of them depends
+    // on how far the worker got).
+    session.problems.splice(0, Infinity, ...session.problems.filter((p) => !/^request failed: (blob:.*|.*\/pkg\/railvib(_bg\.wasm|\.js)) net::ERR_ABORTED$/.test(p)));
   });
 });
 
