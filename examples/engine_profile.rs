@@ -1,5 +1,5 @@
 //! The benchmark's reference case for profilers (`valgrind --tool=callgrind`, `perf record`)
-//! and for comparing targets (run it as wasm32-wasip1 under node's WASI):
+//! and for comparing targets (run it as wasm32-wasip1 under node's WASI: pkg-scripts/wasi.mjs):
 //! `cargo run --profile profiling --example engine_profile -- [fe|local] [duration_s] [parts]`.
 //! Prints the engine time and the run's step count; with `parts`, also the time of 40 000
 //! evaluations of each part of a step, best of ten blocks (track forces, whole accelerations, whole steps).
