@@ -356,9 +356,14 @@ impl TrackModel {
                 let e = (s as usize).min(ne - 1);
                 let xi = s - e as f64;
                 let (x2, x3) = (xi * xi, xi * xi * xi);
-                let i = 4 * e + side;
                 ContactMap {
-                    idx: [i, i + 2, i + 4, i + 6],
+                    // w and θ of the element's two nodes, in the order of the weights.
+                    idx: [
+                        self.rail_dof(e, side, false),
+                        self.rail_dof(e, side, true),
+                        self.rail_dof(e + 1, side, false),
+                        self.rail_dof(e + 1, side, true),
+                    ],
                     w: [
                         1.0 - 3.0 * x2 + 2.0 * x3,
                         l * (xi - 2.0 * x2 + x3),

@@ -56,7 +56,7 @@ pub struct ModesReport {
 pub const MAX_MODES: usize = 60;
 
 /// Largest coupled model solved by the dense eigen-decomposition (all its modes; 913
-/// coordinates, an `fe` window with 12 m margins, take about 1.5 s; the default has 673). Larger models use the sparse
+/// coordinates, an `fe` window with 12 m margins, take about 1.5 s; the default has 769). Larger models use the sparse
 /// Lanczos method for the lowest [`MAX_MODES`] modes.
 pub const DENSE_MAX_DOF: usize = 1200;
 
